@@ -1,0 +1,412 @@
+//! The momentum controller: the ZMP as the actuating signal of a loop on `K_Psi` (Section 4).
+//!
+//! Each tick, from the joint encoders (angles, rates) and the four corner force sensors:
+//!
+//! 1. `K_Psi` (eq. 8) and the gravity moment `G = g sum_i m_i x_i` from the encoders;
+//!    `F_N` and the measured centre of pressure from the corner forces.
+//! 2. The law (eq. 14 with a gain `k` in 1/s, our sign convention):
+//!    `delta'_law = (G + k (K_Psi - K_ref)) / F_N`, so that `dK_Psi/dt = G - F_N delta'`
+//!    (eq. 12) becomes `dK_Psi/dt = k (K_ref - K_Psi)` (eq. 15).
+//! 3. The ZMP this asks for on the ground, `p = delta' + (phi1 - h) F_T / F_N`, is clamped into
+//!    the sole less a margin (a ZMP outside the sole does not exist: the foot would tip), and
+//!    `delta'` recomputed from the clamped `p`.
+//! 4. The ankle torque `tau = m_0 g x_0 - phi1 F_T - F_N delta'` (eq. 6 with `phi1` for `h`),
+//!    saturated at the torque limit.
+//!
+//! ## The tangential force `F_T`
+//! The corner sensors measure only normal forces, but `F_T` enters wherever `phi1 != 0`.
+//! [`TangentialForce::MomentumDerivative`] (the default) estimates it as the time derivative of
+//! the chain's linear momentum `P_x = sum_i m_i x_dot_i` from the encoders (`F_T = dP_x/dt`,
+//! Newton), by differencing at the tick rate through a first-order low-pass filter.
+//! [`TangentialForce::Zero`] takes the quasi-static `F_T = 0`.
+//!
+//! ## Safe output
+//! When the foot is unloaded (`F_N` below the minimum) or an input is not finite, the law is
+//! not applied: the ankle torque is **zero** (the motor lets go, so an airborne foot is not
+//! spun and a standing foot's ZMP settles under the ankle), every output is finite, and the
+//! status says why. The filter state is kept across such ticks only while the encoders stay
+//! valid.
+
+use crate::{
+    Calibration, Chain, CopReading, JointState, ModelError, Real, Status,
+    ankle::ankle_torque_for_point_p,
+    cop::center_of_pressure,
+    forward_kinematics,
+    momentum::{angular_momentum_psi, gravity_moment, linear_momentum},
+    reaction::GroundReaction,
+};
+
+/// How the controller obtains the tangential ground force `F_T`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TangentialForce<T> {
+    /// Quasi-static: `F_T = 0`.
+    Zero,
+    /// `F_T = dP_x/dt` by differencing the encoder estimate of the linear momentum, low-pass
+    /// filtered at `cutoff` Hz (first order, bilinear-free backward Euler).
+    MomentumDerivative {
+        /// Cut-off frequency of the low-pass filter, Hz.
+        cutoff: T,
+    },
+}
+
+/// Parameters of the controller. All may be changed between ticks with
+/// [`MomentumController::set_config`]; `K_ref` comes with every tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControllerConfig<T> {
+    /// Gain `k` of the law, 1/s: `dK/dt = k (K_ref - K)`. `k = 1` is the paper's eq. (14).
+    pub gain: T,
+    /// Depth `phi1` of the reference point `Psi` below the ankle, m (`h` puts it on the ground).
+    pub phi1: T,
+    /// Margin kept between the commanded ZMP and the heel and toe edges, m.
+    pub sole_margin: T,
+    /// Limit of the ankle torque magnitude, N m.
+    pub torque_limit: T,
+    /// Normal force below which the foot counts as unloaded, N.
+    pub min_normal_force: T,
+    /// Tick period, s (used by the `F_T` estimate).
+    pub dt: T,
+    /// Source of the tangential force.
+    pub tangential_force: TangentialForce<T>,
+    /// Calibration of the four corner cells.
+    pub calibration: Calibration<T>,
+}
+
+impl<T: Real> ControllerConfig<T> {
+    /// Defaults for a desktop leg at 1 kHz: `k = 10 /s`, `phi1 = h`, 5 mm margin, 2 N m torque
+    /// limit, 0.5 N minimum load, `F_T` from the momentum derivative filtered at 30 Hz, unit
+    /// calibration.
+    pub fn for_chain<const N: usize>(chain: &Chain<T, N>) -> Self {
+        Self {
+            gain: T::lit(10.0),
+            phi1: chain.foot.ankle_height,
+            sole_margin: T::lit(0.005),
+            torque_limit: T::lit(2.0),
+            min_normal_force: T::lit(0.5),
+            dt: T::lit(0.001),
+            tangential_force: TangentialForce::MomentumDerivative {
+                cutoff: T::lit(30.0),
+            },
+            calibration: Calibration::identity(),
+        }
+    }
+}
+
+/// Why a configuration is refused. `Copy`, usable without `std`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConfigError {
+    /// The chain model is not physical.
+    Model(ModelError),
+    /// The gain is negative or not finite.
+    Gain,
+    /// `phi1` is not finite.
+    Phi1,
+    /// The margin is negative, not finite, or leaves no room on the sole.
+    SoleMargin,
+    /// The torque limit is not positive and finite.
+    TorqueLimit,
+    /// The minimum normal force is not positive and finite.
+    MinNormalForce,
+    /// The tick period is not positive and finite.
+    Dt,
+    /// The filter cut-off is not positive and finite.
+    Cutoff,
+    /// A calibration gain or offset is not finite.
+    Calibration,
+}
+
+impl core::fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Model(e) => write!(f, "model: {e}"),
+            Self::Gain => f.write_str("gain k must be finite and >= 0"),
+            Self::Phi1 => f.write_str("phi1 must be finite"),
+            Self::SoleMargin => {
+                f.write_str("sole margin must be finite, >= 0 and less than half the sole length")
+            }
+            Self::TorqueLimit => f.write_str("torque limit must be finite and > 0"),
+            Self::MinNormalForce => f.write_str("minimum normal force must be finite and > 0"),
+            Self::Dt => f.write_str("dt must be finite and > 0"),
+            Self::Cutoff => f.write_str("F_T filter cut-off must be finite and > 0"),
+            Self::Calibration => f.write_str("calibration gains and offsets must be finite"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ConfigError {}
+
+/// The sensor readings and the reference of one tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TickInput<T, const N: usize> {
+    /// Encoder joint angles, rad (joint 0 = ankle).
+    pub q: [T; N],
+    /// Encoder joint rates, rad/s.
+    pub qd: [T; N],
+    /// Raw readings of the four corner cells, in the order of the model's corners.
+    pub corner_forces: [T; 4],
+    /// Momentum reference `K_ref`, N m s.
+    pub k_ref: T,
+}
+
+/// What one tick computed. Every field is finite whatever the input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TickOutput<T> {
+    /// Ankle torque to command (on the shank, about +y), after saturation, N m.
+    pub ankle_torque: T,
+    /// Estimated `K_Psi` from the encoders, N m s (0 if the encoders are invalid).
+    pub momentum: T,
+    /// Point P from the law before clamping, `delta'_law`, m.
+    pub delta_prime_law: T,
+    /// Point P after clamping, `delta'`, m.
+    pub delta_prime: T,
+    /// The ZMP on the ground the commanded torque produces (after clamp and saturation), m.
+    pub zmp_command: T,
+    /// Measured centre of pressure x, m (0 when unloaded or invalid).
+    pub cop_x: T,
+    /// Measured centre of pressure y, m (0 when unloaded or invalid).
+    pub cop_y: T,
+    /// Measured total normal force `F_N`, N (0 when invalid).
+    pub normal_force: T,
+    /// Estimated tangential force `F_T`, N.
+    pub tangential_force: T,
+    /// Gravity moment `g sum_i m_i x_i`, N m.
+    pub gravity_moment: T,
+    /// What happened.
+    pub status: Status,
+}
+
+impl<T: Real> TickOutput<T> {
+    fn safe(status: Status) -> Self {
+        let z = T::zero();
+        Self {
+            ankle_torque: z,
+            momentum: z,
+            delta_prime_law: z,
+            delta_prime: z,
+            zmp_command: z,
+            cop_x: z,
+            cop_y: z,
+            normal_force: z,
+            tangential_force: z,
+            gravity_moment: z,
+            status,
+        }
+    }
+}
+
+/// The filter state of the `F_T` estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct TangentialEstimate<T> {
+    /// Low-pass coefficient `a = w dt / (1 + w dt)`, `w = 2 pi cutoff`; 0 for `Zero`.
+    alpha: T,
+    /// `P_x` of the previous valid tick, kg m/s, if any.
+    previous: Option<T>,
+    /// The filtered `F_T`, N.
+    value: T,
+}
+
+impl<T: Real> TangentialEstimate<T> {
+    fn new(source: TangentialForce<T>, dt: T) -> Self {
+        let alpha = match source {
+            TangentialForce::Zero => T::zero(),
+            TangentialForce::MomentumDerivative { cutoff } => {
+                let w = T::two_pi() * cutoff * dt;
+                w / (T::one() + w)
+            }
+        };
+        Self {
+            alpha,
+            previous: None,
+            value: T::zero(),
+        }
+    }
+
+    /// Feeds `P_x` (kg m/s) of this tick and returns the filtered `F_T` (N).
+    fn update(&mut self, momentum_x: T, inv_dt: T) -> T {
+        if let Some(previous) = self.previous {
+            let raw = (momentum_x - previous) * inv_dt;
+            self.value += self.alpha * (raw - self.value);
+        }
+        self.previous = Some(momentum_x);
+        self.value
+    }
+}
+
+/// The momentum controller for a chain of `N` links above the foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MomentumController<T, const N: usize> {
+    chain: Chain<T, N>,
+    config: ControllerConfig<T>,
+    inv_dt: T,
+    tangential: TangentialEstimate<T>,
+}
+
+fn finite_all<T: Real>(values: &[T]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+impl<T: Real, const N: usize> MomentumController<T, N> {
+    /// A controller for `chain` with `config`, both validated.
+    pub fn new(chain: Chain<T, N>, config: ControllerConfig<T>) -> Result<Self, ConfigError> {
+        chain.validate().map_err(ConfigError::Model)?;
+        validate_config(&chain, &config)?;
+        Ok(Self {
+            chain,
+            inv_dt: T::one() / config.dt,
+            tangential: TangentialEstimate::new(config.tangential_force, config.dt),
+            config,
+        })
+    }
+
+    /// The model the controller uses.
+    pub fn chain(&self) -> &Chain<T, N> {
+        &self.chain
+    }
+
+    /// The configuration in force.
+    pub fn config(&self) -> &ControllerConfig<T> {
+        &self.config
+    }
+
+    /// Replaces the configuration (gain, phi1, limits...) between ticks. On error the old one
+    /// stays in force. The `F_T` filter keeps its state unless its source or rate changed.
+    pub fn set_config(&mut self, config: ControllerConfig<T>) -> Result<(), ConfigError> {
+        validate_config(&self.chain, &config)?;
+        if config.tangential_force != self.config.tangential_force || config.dt != self.config.dt {
+            self.tangential = TangentialEstimate::new(config.tangential_force, config.dt);
+        }
+        self.inv_dt = T::one() / config.dt;
+        self.config = config;
+        Ok(())
+    }
+
+    /// Forgets the filter state, as after power-up.
+    pub fn reset(&mut self) {
+        self.tangential = TangentialEstimate::new(self.config.tangential_force, self.config.dt);
+    }
+
+    /// One control tick (see the module documentation). Never panics, never allocates; every
+    /// output is finite.
+    pub fn tick(&mut self, input: &TickInput<T, N>) -> TickOutput<T> {
+        let mut status = Status::OK;
+        let chain = &self.chain;
+        let cfg = &self.config;
+        let g = chain.gravity;
+
+        let joints_ok = finite_all(&input.q) && finite_all(&input.qd);
+        if !joints_ok {
+            status.insert(Status::INVALID_JOINT);
+            self.tangential.previous = None;
+        }
+        if !input.k_ref.is_finite() {
+            status.insert(Status::INVALID_REFERENCE);
+        }
+        let forces = cfg.calibration.apply(&input.corner_forces);
+        let cop = center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
+        match cop {
+            CopReading::Invalid => status.insert(Status::INVALID_FORCE),
+            CopReading::Unloaded { .. } => status.insert(Status::UNLOADED),
+            CopReading::Loaded(_) => {}
+        }
+
+        let mut out = TickOutput::safe(status);
+        match cop {
+            CopReading::Loaded(c) => {
+                out.cop_x = c.x;
+                out.cop_y = c.y;
+                out.normal_force = c.normal_force;
+            }
+            CopReading::Unloaded { normal_force } => out.normal_force = normal_force,
+            CopReading::Invalid => {}
+        }
+        if !joints_ok {
+            return out;
+        }
+
+        let state = forward_kinematics(chain, &JointState::at_rest(input.q).with_rates(input.qd));
+        let momentum = angular_momentum_psi(chain, &state, cfg.phi1);
+        let gravity = gravity_moment(chain, &state);
+        let tangential = match cfg.tangential_force {
+            TangentialForce::Zero => T::zero(),
+            TangentialForce::MomentumDerivative { .. } => self
+                .tangential
+                .update(linear_momentum(chain, &state).x, self.inv_dt),
+        };
+        out.momentum = momentum;
+        out.gravity_moment = gravity;
+        out.tangential_force = tangential;
+        if !status.law_applied() {
+            return out;
+        }
+
+        let normal = out.normal_force;
+        let reaction = GroundReaction { tangential, normal };
+        let h = chain.foot.ankle_height;
+        let shift = (cfg.phi1 - h) * tangential / normal;
+        let delta_law = (gravity + cfg.gain * (momentum - input.k_ref)) / normal;
+        let sole = &chain.foot.sole;
+        let (lo, hi) = (sole.heel + cfg.sole_margin, sole.toe - cfg.sole_margin);
+        let zmp_law = delta_law + shift;
+        let zmp = zmp_law.clamp(lo, hi);
+        if zmp != zmp_law {
+            status.insert(Status::CLAMPED);
+        }
+        let delta = zmp - shift;
+        let raw_torque = ankle_torque_for_point_p(&chain.foot, g, reaction, delta, cfg.phi1);
+        let torque = raw_torque.clamp(-cfg.torque_limit, cfg.torque_limit);
+        if torque != raw_torque {
+            status.insert(Status::SATURATED);
+        }
+        let zmp_command = zmp + (raw_torque - torque) / normal;
+
+        let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
+        if !all_finite {
+            // Unreachable for validated parameters and finite inputs; kept so that no
+            // combination of extreme values can command a non-finite torque.
+            status.insert(Status::INVALID_FORCE);
+            out.status = status;
+            return out;
+        }
+        out.delta_prime_law = delta_law;
+        out.delta_prime = delta;
+        out.zmp_command = zmp_command;
+        out.ankle_torque = torque;
+        out.status = status;
+        out
+    }
+}
+
+fn validate_config<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    cfg: &ControllerConfig<T>,
+) -> Result<(), ConfigError> {
+    let positive = |v: T| v.is_finite() && v > T::zero();
+    if !(cfg.gain.is_finite() && cfg.gain >= T::zero()) {
+        return Err(ConfigError::Gain);
+    }
+    if !cfg.phi1.is_finite() {
+        return Err(ConfigError::Phi1);
+    }
+    let room = chain.foot.sole.length() * T::lit(0.5);
+    if !(cfg.sole_margin.is_finite() && cfg.sole_margin >= T::zero() && cfg.sole_margin < room) {
+        return Err(ConfigError::SoleMargin);
+    }
+    if !positive(cfg.torque_limit) {
+        return Err(ConfigError::TorqueLimit);
+    }
+    if !positive(cfg.min_normal_force) {
+        return Err(ConfigError::MinNormalForce);
+    }
+    if !positive(cfg.dt) {
+        return Err(ConfigError::Dt);
+    }
+    if let TangentialForce::MomentumDerivative { cutoff } = cfg.tangential_force {
+        if !positive(cutoff) {
+            return Err(ConfigError::Cutoff);
+        }
+    }
+    if !cfg.calibration.is_finite() {
+        return Err(ConfigError::Calibration);
+    }
+    Ok(())
+}

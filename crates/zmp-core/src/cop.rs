@@ -1,0 +1,119 @@
+//! Centre of pressure from the four corner force sensors of the sole (paper Section 3).
+//!
+//! With calibrated normal forces `f_k >= 0` at the corners `(x_k, y_k)`:
+//!
+//! ```text
+//! F_N = sum_k f_k        p_x = sum_k f_k x_k / F_N        p_y = sum_k f_k y_k / F_N
+//! ```
+//!
+//! With the foot flat this centre of pressure *is* the ZMP (paper Section 2).
+
+use crate::{Foot, Real};
+
+/// Per-cell linear calibration of the corner sensors: `f_k = gain_k (raw_k - offset_k)`,
+/// with `raw` in the sensor's units (N after the factory scale) and `f` in N.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Calibration<T> {
+    /// Gain of each cell, N per raw unit.
+    pub gain: [T; 4],
+    /// Offset of each cell (the raw reading at zero load), raw units.
+    pub offset: [T; 4],
+}
+
+impl<T: Real> Calibration<T> {
+    /// Unit gain, zero offset.
+    pub fn identity() -> Self {
+        Self {
+            gain: [T::one(); 4],
+            offset: [T::zero(); 4],
+        }
+    }
+
+    /// The calibrated corner forces, N. A cell can only push, so a calibrated value below
+    /// zero (noise around an unloaded cell) is taken as zero. Non-finite values pass through
+    /// so the caller can flag them.
+    pub fn apply(&self, raw: &[T; 4]) -> [T; 4] {
+        let mut out = [T::zero(); 4];
+        let cells = self.gain.iter().zip(self.offset.iter()).zip(raw.iter());
+        for (o, ((gain, offset), raw)) in out.iter_mut().zip(cells) {
+            let f = *gain * (*raw - *offset);
+            *o = if f < T::zero() { T::zero() } else { f };
+        }
+        out
+    }
+
+    /// `true` if every gain and offset is finite.
+    pub fn is_finite(&self) -> bool {
+        self.gain
+            .iter()
+            .chain(self.offset.iter())
+            .all(|v| v.is_finite())
+    }
+}
+
+/// A centre of pressure on a loaded foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CenterOfPressure<T> {
+    /// x of the centre of pressure relative to the ankle, m (the ZMP `p`).
+    pub x: T,
+    /// y of the centre of pressure relative to the ankle, m.
+    pub y: T,
+    /// Total normal force `F_N`, N.
+    pub normal_force: T,
+}
+
+/// What the four sensors say about the ground contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CopReading<T> {
+    /// The foot is loaded: a centre of pressure exists.
+    Loaded(CenterOfPressure<T>),
+    /// The total normal force `normal_force` (N, finite, possibly 0) is below the minimum: the
+    /// foot is off the ground or barely touching it, and no centre of pressure is computed.
+    Unloaded {
+        /// The total normal force that was measured, N.
+        normal_force: T,
+    },
+    /// A reading was NaN or infinite.
+    Invalid,
+}
+
+impl<T: Real> CopReading<T> {
+    /// The centre of pressure, if the foot is loaded.
+    pub fn loaded(self) -> Option<CenterOfPressure<T>> {
+        match self {
+            Self::Loaded(cop) => Some(cop),
+            _ => None,
+        }
+    }
+}
+
+/// Centre of pressure and total normal force from four calibrated corner forces `forces`
+/// (N, in the order of `foot.corners`). Below `min_normal_force` (N, clamped to at least the
+/// smallest positive normal number) the result is [`CopReading::Unloaded`]: never a NaN,
+/// never a division by ~0. Negative cell forces count as zero.
+pub fn center_of_pressure<T: Real>(
+    foot: &Foot<T>,
+    forces: &[T; 4],
+    min_normal_force: T,
+) -> CopReading<T> {
+    if !forces.iter().all(|f| f.is_finite()) {
+        return CopReading::Invalid;
+    }
+    let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
+    for (f, c) in forces.iter().zip(foot.corners.iter()) {
+        let f = if *f < T::zero() { T::zero() } else { *f };
+        total += f;
+        mx += f * c.x;
+        my += f * c.y;
+    }
+    if !(total >= min_normal_force.max(T::lit(f32::MIN_POSITIVE as f64))) {
+        return CopReading::Unloaded {
+            normal_force: total,
+        };
+    }
+    CopReading::Loaded(CenterOfPressure {
+        x: mx / total,
+        y: my / total,
+        normal_force: total,
+    })
+}

@@ -1,0 +1,106 @@
+//! Dynamics of the chain standing on a fixed, flat foot: `tau = M(q) q_ddot + b(q, q_dot)`.
+//!
+//! Not part of the controller tick: these serve closed-loop checks of the law (eq. 15), the
+//! quasi-static analyses of the CLI, and users without a physics engine.
+//!
+//! By virtual work, the torque at joint `j` balances the inertial and gravity forces of the
+//! links it carries, as a moment about that joint (our +y convention):
+//!
+//! ```text
+//! tau_j = sum_{i >= j} [ I_i omega_dot_i + m_i ((c_i - o_j)_z x_ddot_i - (c_i - o_j)_x (z_ddot_i + g)) ]
+//! ```
+//!
+//! with `c_i` the COM of link `i` and `o_j` the position of joint `j`. `M` is assembled column
+//! by column from this with unit accelerations and no gravity or rates.
+
+use crate::{Chain, JointState, Real, forward_kinematics};
+use nalgebra::{SMatrix, SVector};
+
+fn torques_with_gravity<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    joints: &JointState<T, N>,
+    gravity: T,
+) -> [T; N] {
+    let state = forward_kinematics(chain, joints);
+    let mut tau = [T::zero(); N];
+    for (j, (tau_j, joint)) in tau.iter_mut().zip(state.links.iter()).enumerate() {
+        let o = joint.joint;
+        *tau_j = chain.links.iter().zip(state.links.iter()).skip(j).fold(
+            T::zero(),
+            |acc, (link, body)| {
+                let r = body.com - o;
+                acc + link.inertia * body.pitch_acc
+                    + link.mass * (r.y * body.com_acc.x - r.x * (body.com_acc.y + gravity))
+            },
+        );
+    }
+    tau
+}
+
+/// Inverse dynamics on a fixed foot: the joint torques (N m, about +y, joint 0 = ankle on the
+/// shank) that produce the accelerations `joints.qdd` at angles `q` and rates `q_dot`.
+pub fn inverse_dynamics<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    joints: &JointState<T, N>,
+) -> [T; N] {
+    torques_with_gravity(chain, joints, chain.gravity)
+}
+
+/// The joint-space mass matrix `M(q)` (kg m²) and the bias `b(q, q_dot)` (N m, Coriolis,
+/// centrifugal and gravity torques) of `tau = M q_ddot + b`.
+pub fn mass_matrix_and_bias<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    q: &[T; N],
+    qd: &[T; N],
+) -> (SMatrix<T, N, N>, SVector<T, N>) {
+    let rest = JointState::at_rest(*q);
+    let bias = SVector::from(torques_with_gravity(
+        chain,
+        &rest.with_rates(*qd),
+        chain.gravity,
+    ));
+    let mut mass = SMatrix::<T, N, N>::zeros();
+    for (k, mut column) in mass.column_iter_mut().enumerate() {
+        let mut unit = rest;
+        if let Some(a) = unit.qdd.get_mut(k) {
+            *a = T::one();
+        }
+        let tau = torques_with_gravity(chain, &unit, T::zero());
+        for (m, t) in column.iter_mut().zip(tau.iter()) {
+            *m = *t;
+        }
+    }
+    (mass, bias)
+}
+
+/// Forward dynamics on a fixed foot: the joint accelerations (rad/s²) under joint torques
+/// `tau` (N m). `None` if the mass matrix is not positive definite (a degenerate model).
+pub fn forward_dynamics<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    q: &[T; N],
+    qd: &[T; N],
+    tau: &[T; N],
+) -> Option<[T; N]> {
+    let (mass, bias) = mass_matrix_and_bias(chain, q, qd);
+    let rhs = SVector::from(*tau) - bias;
+    let qdd = mass.cholesky()?.solve(&rhs);
+    Some(qdd.into())
+}
+
+/// Mechanical energy of the chain (foot still), J: `sum_i (m_i |v_i|²/2 + I_i omega_i²/2 + m_i g z_i)`.
+pub fn mechanical_energy<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    joints: &JointState<T, N>,
+) -> T {
+    let state = forward_kinematics(chain, joints);
+    let half = T::lit(0.5);
+    chain
+        .links
+        .iter()
+        .zip(state.links.iter())
+        .fold(T::zero(), |acc, (link, body)| {
+            acc + half * link.mass * body.com_vel.norm_squared()
+                + half * link.inertia * body.pitch_rate * body.pitch_rate
+                + link.mass * chain.gravity * body.com.y
+        })
+}

@@ -1,0 +1,155 @@
+//! Forward kinematics of the chain with the foot flat and still (the paper's standing phase).
+//!
+//! Link `i`'s frame has its origin at its joint and is rotated by the absolute pitch
+//! `theta_i = q_0 + ... + q_i` about +y. A vector `r = (r_x, r_z)` in that frame is
+//! `R(theta) r = (cos theta r_x + sin theta r_z, -sin theta r_x + cos theta r_z)` in the
+//! ankle frame, so a positive pitch moves the top of an upright link toward +x.
+//!
+//! For a point `p = o + R r` of a link with pitch rate `omega` and acceleration `alpha`
+//! (with `v = R r`):
+//!
+//! ```text
+//! p_dot  = o_dot  + omega (v_z, -v_x)
+//! p_ddot = o_ddot + alpha (v_z, -v_x) - omega^2 (v_x, v_z)
+//! ```
+//!
+//! which is `omega × r` and `alpha × r - omega² r` for `omega` along +y.
+
+use crate::{Chain, Real, Vec2};
+
+/// Joint coordinates of the `N` joints above the foot (joint 0 = ankle): angles in rad,
+/// rates in rad/s, accelerations in rad/s², each about +y (child relative to parent).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointState<T, const N: usize> {
+    /// Joint angles `q`, rad.
+    pub q: [T; N],
+    /// Joint rates `q_dot`, rad/s.
+    pub qd: [T; N],
+    /// Joint accelerations `q_ddot`, rad/s².
+    pub qdd: [T; N],
+}
+
+impl<T: Real, const N: usize> JointState<T, N> {
+    /// A state with the given angles, at rest.
+    pub fn at_rest(q: [T; N]) -> Self {
+        Self {
+            q,
+            qd: [T::zero(); N],
+            qdd: [T::zero(); N],
+        }
+    }
+
+    /// The same angles with rates `qd` (rad/s).
+    pub fn with_rates(mut self, qd: [T; N]) -> Self {
+        self.qd = qd;
+        self
+    }
+
+    /// `true` if every coordinate is finite.
+    pub fn is_finite(&self) -> bool {
+        self.q
+            .iter()
+            .chain(self.qd.iter())
+            .chain(self.qdd.iter())
+            .all(|v| v.is_finite())
+    }
+}
+
+/// The state of one link in the ankle frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState<T> {
+    /// Position of the link's joint `(x, z)`, m.
+    pub joint: Vec2<T>,
+    /// Position of the centre of mass `(x_i, z_i)`, m.
+    pub com: Vec2<T>,
+    /// Velocity of the centre of mass, m/s.
+    pub com_vel: Vec2<T>,
+    /// Acceleration of the centre of mass, m/s².
+    pub com_acc: Vec2<T>,
+    /// Absolute pitch `theta_i`, rad.
+    pub pitch: T,
+    /// Absolute pitch rate `omega_i`, rad/s.
+    pub pitch_rate: T,
+    /// Absolute pitch acceleration `omega_dot_i`, rad/s².
+    pub pitch_acc: T,
+}
+
+impl<T: Real> BodyState<T> {
+    fn still(joint: Vec2<T>) -> Self {
+        Self {
+            joint,
+            com: joint,
+            com_vel: Vec2::zeros(),
+            com_acc: Vec2::zeros(),
+            pitch: T::zero(),
+            pitch_rate: T::zero(),
+            pitch_acc: T::zero(),
+        }
+    }
+}
+
+/// The states of the `N` links above the foot (the foot itself is still at its model pose).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChainState<T, const N: usize> {
+    /// `links[i]` is the state of `chain.links[i]`.
+    pub links: [BodyState<T>; N],
+}
+
+/// `R(theta) r` for `(sin theta, cos theta)`.
+#[inline]
+pub(crate) fn rotate<T: Real>(sin: T, cos: T, r: &Vec2<T>) -> Vec2<T> {
+    Vec2::new(cos * r.x + sin * r.y, cos * r.y - sin * r.x)
+}
+
+/// `omega × v` for `omega` about +y: `omega (v_z, -v_x)`.
+#[inline]
+pub(crate) fn cross_y<T: Real>(omega: T, v: &Vec2<T>) -> Vec2<T> {
+    Vec2::new(v.y * omega, -v.x * omega)
+}
+
+/// Forward kinematics: each link's COM position, velocity and acceleration, absolute pitch,
+/// pitch rate and pitch acceleration, from the joint state, with the foot flat and still.
+///
+/// These are the `(x_i, y_i)`, their derivatives and `omega_i`, `omega_dot_i` that enter the
+/// paper's eqs. (1)–(4) and (8) (its `y` is our `z`). Units: m, m/s, m/s², rad, rad/s, rad/s².
+pub fn forward_kinematics<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    joints: &JointState<T, N>,
+) -> ChainState<T, N> {
+    let mut out = ChainState {
+        links: [BodyState::still(Vec2::zeros()); N],
+    };
+    // The parent's frame: pose, joint origin, origin velocity and acceleration.
+    let (mut sin, mut cos) = (T::zero(), T::one());
+    let (mut pitch, mut rate, mut acc) = (T::zero(), T::zero(), T::zero());
+    let mut origin = Vec2::zeros();
+    let mut origin_vel = Vec2::zeros();
+    let mut origin_acc = Vec2::zeros();
+    let links = chain.links.iter().zip(out.links.iter_mut());
+    let coords = joints.q.iter().zip(joints.qd.iter()).zip(joints.qdd.iter());
+    for ((link, body), ((q, qd), qdd)) in links.zip(coords) {
+        // Joint position in the parent frame, carried by the parent's motion.
+        let j = rotate(sin, cos, &link.joint);
+        let joint = origin + j;
+        let joint_vel = origin_vel + cross_y(rate, &j);
+        let joint_acc = origin_acc + cross_y(acc, &j) - j * (rate * rate);
+        pitch += *q;
+        rate += *qd;
+        acc += *qdd;
+        (sin, cos) = pitch.sin_cos_rad();
+        let c = rotate(sin, cos, &link.com);
+        *body = BodyState {
+            joint,
+            com: joint + c,
+            com_vel: joint_vel + cross_y(rate, &c),
+            com_acc: joint_acc + cross_y(acc, &c) - c * (rate * rate),
+            pitch,
+            pitch_rate: rate,
+            pitch_acc: acc,
+        };
+        origin = joint;
+        origin_vel = joint_vel;
+        origin_acc = joint_acc;
+    }
+    out
+}

@@ -1,0 +1,58 @@
+//! # zmp-core
+//!
+//! The physics and the control law of *"A new control method for walking robots based on
+//! angular momentum"*: the zero moment point (ZMP) is the **actuating signal** of a feedback
+//! loop on the body's angular momentum `K` about a point `Psi` a depth `phi1` below the ankle.
+//! The ankle motor puts the ZMP where the law asks, and `dK/dt = k (K_ref - K)` (paper eq. 15).
+//!
+//! Everything here is `no_std`, allocation-free and generic over `f32` and `f64` through
+//! [`Real`]. The planar chain has a number of links fixed at compile time (`N`, the links
+//! above the foot), so a model lives in a `static` and the controller tick runs on a
+//! microcontroller.
+//!
+//! ## Convention (see `DESIGN.md`)
+//! REP-103: x forward, y left, z up; motion in the sagittal x–z plane; pitch angles, rates,
+//! torques and angular momenta about **+y** (a positive pitch tilts an upright link forward).
+//! The paper's counter-clockwise quantities are our *negative* about-+y ones. The origin of the
+//! planar chain is the ankle joint; the sole is at `z = -h`; `Psi = (0, -phi1)`. SI units.
+//!
+//! ## Map
+//! - [`model`]: the chain (foot, links, sole, corner sensors), constructible in `const` code.
+//! - [`kinematics`]: forward kinematics with the foot flat and still.
+//! - [`momentum`]: total mass, centre of mass, linear momentum, angular momentum (eq. 8).
+//! - [`reaction`]: moments of eqs. 1–4, the ground reaction, the ZMP from motion, point P.
+//! - [`cop`]: centre of pressure from four corner force sensors, with calibration.
+//! - [`ankle`]: the ankle torque that puts the reaction through a wanted point (eqs. 5–7).
+//! - [`controller`]: the momentum controller (eq. 14 with gain `k`), per-tick, with status.
+//! - [`dynamics`]: forward and inverse dynamics of the chain on a fixed foot (for closed-loop
+//!   checks and host-side simulation without a physics engine).
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
+#![deny(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
+
+pub mod ankle;
+pub mod controller;
+pub mod cop;
+pub mod dynamics;
+pub mod kinematics;
+pub mod model;
+pub mod momentum;
+pub mod reaction;
+mod scalar;
+mod status;
+
+pub use controller::{
+    ConfigError, ControllerConfig, MomentumController, TangentialForce, TickInput, TickOutput,
+};
+pub use cop::{Calibration, CenterOfPressure, CopReading};
+pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};
+pub use model::{Chain, Foot, Link, ModelError, Sole};
+pub use scalar::Real;
+pub use status::Status;
+
+/// A planar vector `(x, z)` in the sagittal plane, or `(x, y)` on the sole plane where said.
+pub type Vec2<T> = nalgebra::Vector2<T>;

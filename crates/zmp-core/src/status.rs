@@ -1,0 +1,103 @@
+//! Status flags of one controller tick.
+
+/// Bit flags telling what happened in a controller tick. `Status::OK` is the empty set.
+///
+/// The flags combine: a tick can be both `CLAMPED` and `SATURATED`. Any of the `INVALID_*`
+/// flags or `UNLOADED` means the law was not applied and the ankle torque is the safe zero.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Status(u8);
+
+impl Status {
+    /// Nothing to report: the law was applied as computed.
+    pub const OK: Self = Self(0);
+    /// The wanted ZMP lay outside the sole minus its margin and was moved onto that edge.
+    pub const CLAMPED: Self = Self(1);
+    /// The ankle torque exceeded its limit and was saturated.
+    pub const SATURATED: Self = Self(1 << 1);
+    /// The total normal force was below the minimum: the foot is not (reliably) on the ground.
+    pub const UNLOADED: Self = Self(1 << 2);
+    /// A joint angle or rate was not finite.
+    pub const INVALID_JOINT: Self = Self(1 << 3);
+    /// A corner force reading was not finite.
+    pub const INVALID_FORCE: Self = Self(1 << 4);
+    /// The momentum reference `K_ref` was not finite.
+    pub const INVALID_REFERENCE: Self = Self(1 << 5);
+
+    /// All `INVALID_*` flags.
+    pub const INVALID: Self =
+        Self(Self::INVALID_JOINT.0 | Self::INVALID_FORCE.0 | Self::INVALID_REFERENCE.0);
+
+    /// The raw bits.
+    pub const fn bits(self) -> u8 {
+        self.0
+    }
+
+    /// Flags from raw bits (unknown bits are dropped).
+    pub const fn from_bits(bits: u8) -> Self {
+        Self(bits & 0b11_1111)
+    }
+
+    /// `true` if every flag of `other` is set in `self`.
+    pub const fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// `true` if any flag of `other` is set in `self`.
+    pub const fn intersects(self, other: Self) -> bool {
+        self.0 & other.0 != 0
+    }
+
+    /// `true` if no flag is set.
+    pub const fn is_ok(self) -> bool {
+        self.0 == 0
+    }
+
+    /// `true` if the law was applied (no invalid input and the foot loaded).
+    pub const fn law_applied(self) -> bool {
+        !self.intersects(Self(Self::INVALID.0 | Self::UNLOADED.0))
+    }
+
+    /// Sets the flags of `other`.
+    pub fn insert(&mut self, other: Self) {
+        self.0 |= other.0;
+    }
+
+    /// The names of the set flags, in bit order.
+    pub fn names(self) -> impl Iterator<Item = &'static str> {
+        const NAMES: [(Status, &str); 6] = [
+            (Status::CLAMPED, "clamped"),
+            (Status::SATURATED, "saturated"),
+            (Status::UNLOADED, "unloaded"),
+            (Status::INVALID_JOINT, "invalid_joint"),
+            (Status::INVALID_FORCE, "invalid_force"),
+            (Status::INVALID_REFERENCE, "invalid_reference"),
+        ];
+        NAMES
+            .into_iter()
+            .filter(move |(flag, _)| self.contains(*flag))
+            .map(|(_, name)| name)
+    }
+}
+
+impl core::ops::BitOr for Status {
+    type Output = Self;
+    fn bitor(self, rhs: Self) -> Self {
+        Self(self.0 | rhs.0)
+    }
+}
+
+impl core::fmt::Debug for Status {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.is_ok() {
+            return f.write_str("Status(OK)");
+        }
+        f.write_str("Status(")?;
+        for (i, name) in self.names().enumerate() {
+            if i > 0 {
+                f.write_str(" | ")?;
+            }
+            f.write_str(name)?;
+        }
+        f.write_str(")")
+    }
+}

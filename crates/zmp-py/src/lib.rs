@@ -1,0 +1,1 @@
+//! Python bindings of zmp (issue 5: not yet built).
