@@ -24,6 +24,7 @@
 //! - [`cop`]: centre of pressure from four corner force sensors, with calibration.
 //! - [`ankle`]: the ankle torque that puts the reaction through a wanted point (eqs. 5–7).
 //! - [`controller`]: the momentum controller (eq. 14 with gain `k`), per-tick, with status.
+//! - [`reference`]: the desktop leg of `models/leg.urdf` as a `const`.
 //! - [`dynamics`]: forward and inverse dynamics of the chain on a fixed foot (for closed-loop
 //!   checks and host-side simulation without a physics engine).
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
@@ -42,6 +43,7 @@ pub mod kinematics;
 pub mod model;
 pub mod momentum;
 pub mod reaction;
+pub mod reference;
 mod scalar;
 mod status;
 
