@@ -55,7 +55,7 @@ const F32_REDUCTION_LIMIT: f32 = 8192.0;
 /// reduction of a rounded argument); at most 2 ulp for `sin` of `|x| < 0.7`. Larger, infinite
 /// and NaN arguments go to the library function.
 pub fn sin_cos_f32(x: f32) -> (f32, f32) {
-    if !(x.abs() <= F32_REDUCTION_LIMIT) {
+    if x.is_nan() || x.abs() > F32_REDUCTION_LIMIT {
         return nalgebra::ComplexField::sin_cos(x);
     }
     const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
