@@ -6,7 +6,9 @@
 //!    `F_N` and the measured centre of pressure from the corner forces.
 //! 2. The law (eq. 14 with a gain `k` in 1/s, our sign convention):
 //!    `delta'_law = (G + k (K_Psi - K_ref)) / F_N`, so that `dK_Psi/dt = G - F_N delta'`
-//!    (eq. 12) becomes `dK_Psi/dt = k (K_ref - K_Psi)` (eq. 15).
+//!    (eq. 12) becomes `dK_Psi/dt = k (K_ref - K_Psi)` (eq. 15). Because the torque is held
+//!    for a tick `dt`, `G` is taken at the middle of the hold, `G + g P_x dt / 2`
+//!    (`P_x = sum_i m_i x_dot_i`, the rate at which gravity's moment drifts).
 //! 3. The ZMP this asks for on the ground, `p = delta' + (phi1 - h) F_T / F_N`, is clamped into
 //!    the sole less a margin (a ZMP outside the sole does not exist: the foot would tip), and
 //!    `delta'` recomputed from the clamped `p`.
@@ -228,6 +230,11 @@ impl<T: Real> TangentialEstimate<T> {
             self.value += self.alpha * (raw - self.value);
         }
         self.previous = Some(momentum_x);
+        if !self.value.is_finite() {
+            // An overflow must not poison the filter for good: start it afresh.
+            self.value = T::zero();
+            self.previous = None;
+        }
         self.value
     }
 }
@@ -326,11 +333,12 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let state = forward_kinematics(chain, &JointState::at_rest(input.q).with_rates(input.qd));
         let momentum = angular_momentum_psi(chain, &state, cfg.phi1);
         let gravity = gravity_moment(chain, &state);
+        let momentum_x = linear_momentum(chain, &state).x;
         let tangential = match cfg.tangential_force {
             TangentialForce::Zero => T::zero(),
-            TangentialForce::MomentumDerivative { .. } => self
-                .tangential
-                .update(linear_momentum(chain, &state).x, self.inv_dt),
+            TangentialForce::MomentumDerivative { .. } => {
+                self.tangential.update(momentum_x, self.inv_dt)
+            }
         };
         out.momentum = momentum;
         out.gravity_moment = gravity;
@@ -343,7 +351,11 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let reaction = GroundReaction { tangential, normal };
         let h = chain.foot.ankle_height;
         let shift = (cfg.phi1 - h) * tangential / normal;
-        let delta_law = (gravity + cfg.gain * (momentum - input.k_ref)) / normal;
+        // The torque is held for one tick while the body moves on and gravity's moment
+        // drifts at dG/dt = g P_x. The law uses its mean over the hold, G + g P_x dt / 2;
+        // with G alone the loop settles off K_ref by about g dt / (2 z_com) K_ref.
+        let gravity_hold = gravity + g * momentum_x * cfg.dt * T::lit(0.5);
+        let delta_law = (gravity_hold + cfg.gain * (momentum - input.k_ref)) / normal;
         let sole = &chain.foot.sole;
         let (lo, hi) = (sole.heel + cfg.sole_margin, sole.toe - cfg.sole_margin);
         let zmp_law = delta_law + shift;
@@ -361,9 +373,9 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
 
         let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
         if !all_finite {
-            // Unreachable for validated parameters and finite inputs; kept so that no
-            // combination of extreme values can command a non-finite torque.
-            status.insert(Status::INVALID_FORCE);
+            // Only extreme (finite) inputs get here, e.g. rates of 1e38 rad/s in f32; no
+            // combination of them may command a non-finite torque.
+            status.insert(Status::OVERFLOW);
             out.status = status;
             return out;
         }

@@ -117,3 +117,35 @@ pub fn center_of_pressure<T: Real>(
         normal_force: total,
     })
 }
+
+/// The inverse of [`center_of_pressure`] for a rectangle of sensors: the four corner forces
+/// (N) that a normal force `normal` (N) acting at `(x, y)` (m) puts on corners at the corners
+/// of an axis-aligned rectangle, by bilinear interpolation. A stand-in for real sensors in
+/// closed-loop checks and for generating test data; forces are negative where `(x, y)` lies
+/// outside the rectangle of the sensors (the foot would tip there).
+pub fn corner_forces_for<T: Real>(foot: &Foot<T>, normal: T, x: T, y: T) -> [T; 4] {
+    let [first, ..] = foot.corners;
+    let (mut x0, mut x1, mut y0, mut y1) = (first.x, first.x, first.y, first.y);
+    for c in &foot.corners {
+        x0 = x0.min(c.x);
+        x1 = x1.max(c.x);
+        y0 = y0.min(c.y);
+        y1 = y1.max(c.y);
+    }
+    let u = (x - x0) / (x1 - x0);
+    let v = (y - y0) / (y1 - y0);
+    let half = T::lit(0.5);
+    foot.corners.map(|c| {
+        let wx = if c.x - x0 > (x1 - x0) * half {
+            u
+        } else {
+            T::one() - u
+        };
+        let wy = if c.y - y0 > (y1 - y0) * half {
+            v
+        } else {
+            T::one() - v
+        };
+        normal * wx * wy
+    })
+}

@@ -104,3 +104,32 @@ pub fn mechanical_energy<T: Real, const N: usize>(
                 + link.mass * chain.gravity * body.com.y
         })
 }
+
+/// One classical Runge–Kutta (RK4) step of length `dt` (s) of the chain on a fixed foot under
+/// joint torques `tau` held constant (zero-order hold, as a motor driver applies them).
+/// Returns the new `(q, q_dot)`, or `None` if the mass matrix became singular.
+pub fn rk4_step<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    q: &[T; N],
+    qd: &[T; N],
+    tau: &[T; N],
+    dt: T,
+) -> Option<([T; N], [T; N])> {
+    let q0 = SVector::from(*q);
+    let v0 = SVector::from(*qd);
+    let accel = |q: &SVector<T, N>, v: &SVector<T, N>| {
+        forward_dynamics(chain, &(*q).into(), &(*v).into(), tau).map(SVector::from)
+    };
+    let half = T::lit(0.5) * dt;
+    let a1 = accel(&q0, &v0)?;
+    let (q2, v2) = (q0 + v0 * half, v0 + a1 * half);
+    let a2 = accel(&q2, &v2)?;
+    let (q3, v3) = (q0 + v2 * half, v0 + a2 * half);
+    let a3 = accel(&q3, &v3)?;
+    let (q4, v4) = (q0 + v3 * dt, v0 + a3 * dt);
+    let a4 = accel(&q4, &v4)?;
+    let sixth = dt / T::lit(6.0);
+    let q1 = q0 + (v0 + v2 * T::lit(2.0) + v3 * T::lit(2.0) + v4) * sixth;
+    let v1 = v0 + (a1 + a2 * T::lit(2.0) + a3 * T::lit(2.0) + a4) * sixth;
+    Some((q1.into(), v1.into()))
+}

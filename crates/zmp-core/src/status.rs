@@ -23,9 +23,16 @@ impl Status {
     /// The momentum reference `K_ref` was not finite.
     pub const INVALID_REFERENCE: Self = Self(1 << 5);
 
-    /// All `INVALID_*` flags.
-    pub const INVALID: Self =
-        Self(Self::INVALID_JOINT.0 | Self::INVALID_FORCE.0 | Self::INVALID_REFERENCE.0);
+    /// An intermediate result overflowed on extreme but finite inputs: safe output.
+    pub const OVERFLOW: Self = Self(1 << 6);
+
+    /// All `INVALID_*` flags and `OVERFLOW`.
+    pub const INVALID: Self = Self(
+        Self::INVALID_JOINT.0
+            | Self::INVALID_FORCE.0
+            | Self::INVALID_REFERENCE.0
+            | Self::OVERFLOW.0,
+    );
 
     /// The raw bits.
     pub const fn bits(self) -> u8 {
@@ -34,7 +41,7 @@ impl Status {
 
     /// Flags from raw bits (unknown bits are dropped).
     pub const fn from_bits(bits: u8) -> Self {
-        Self(bits & 0b11_1111)
+        Self(bits & 0b111_1111)
     }
 
     /// `true` if every flag of `other` is set in `self`.
@@ -64,13 +71,14 @@ impl Status {
 
     /// The names of the set flags, in bit order.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
-        const NAMES: [(Status, &str); 6] = [
+        const NAMES: [(Status, &str); 7] = [
             (Status::CLAMPED, "clamped"),
             (Status::SATURATED, "saturated"),
             (Status::UNLOADED, "unloaded"),
             (Status::INVALID_JOINT, "invalid_joint"),
             (Status::INVALID_FORCE, "invalid_force"),
             (Status::INVALID_REFERENCE, "invalid_reference"),
+            (Status::OVERFLOW, "overflow"),
         ];
         NAMES
             .into_iter()
