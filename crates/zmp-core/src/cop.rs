@@ -37,7 +37,11 @@ impl<T: Real> Calibration<T> {
         let cells = self.gain.iter().zip(self.offset.iter()).zip(raw.iter());
         for (o, ((gain, offset), raw)) in out.iter_mut().zip(cells) {
             let f = *gain * (*raw - *offset);
-            *o = if f < T::zero() { T::zero() } else { f };
+            *o = if f.is_finite() && f < T::zero() {
+                T::zero()
+            } else {
+                f
+            };
         }
         out
     }
@@ -106,7 +110,8 @@ pub fn center_of_pressure<T: Real>(
         mx += f * c.x;
         my += f * c.y;
     }
-    if !(total >= min_normal_force.max(T::lit(f32::MIN_POSITIVE as f64))) {
+    // `max` returns the other operand for a NaN minimum, so the threshold is never NaN.
+    if total < min_normal_force.max(T::lit(f32::MIN_POSITIVE as f64)) {
         return CopReading::Unloaded {
             normal_force: total,
         };

@@ -90,7 +90,7 @@ pub fn zmp_from_motion<T: Real, const N: usize>(
 ) -> Option<T> {
     let h = chain.foot.ankle_height;
     let reaction = ground_reaction(chain, state);
-    if !(reaction.normal > T::zero()) {
+    if reaction.normal <= T::zero() || !reaction.normal.is_finite() {
         return None;
     }
     // Moment about the point below the ankle on the ground, (0, -h): M(0) = -p F_N there.

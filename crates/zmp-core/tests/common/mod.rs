@@ -79,7 +79,11 @@ impl<const N: usize> Trajectory<N> {
         for (t, o) in terms.iter_mut().zip(offset.iter_mut()) {
             *o = 0.6 * (next() - 0.5);
             for term in t.iter_mut() {
-                *term = (0.3 * next(), 1.0 + 6.0 * next(), 6.28 * next());
+                *term = (
+                    0.3 * next(),
+                    1.0 + 6.0 * next(),
+                    std::f64::consts::TAU * next(),
+                );
             }
         }
         Self { terms, offset }
