@@ -133,3 +133,84 @@ pub fn rk4_step<T: Real, const N: usize>(
     let v1 = v0 + (a1 + a2 * T::lit(2.0) + a3 * T::lit(2.0) + a4) * sixth;
     Some((q1.into(), v1.into()))
 }
+
+/// What the sensors of a [`FixedFootRig`] would read right now, with the exact state beside.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigReading<T, const N: usize> {
+    /// Joint angles, rates and the accelerations the applied torques cause.
+    pub joints: JointState<T, N>,
+    /// The ground reaction `(F_T, F_N)`, N.
+    pub reaction: crate::reaction::GroundReaction<T>,
+    /// The ZMP from motion, m (`None` if the foot would lift off).
+    pub zmp: Option<T>,
+    /// Ideal corner forces for that reaction at the ZMP (N), by [`crate::cop::corner_forces_for`].
+    pub corner_forces: [T; 4],
+}
+
+/// The chain on a fixed, flat foot under joint torques held between ticks: the analytic rig
+/// on which closed-loop checks and the quick-start example run the controller without a
+/// physics engine. Its sensors are ideal; the foot cannot tip (check the corner forces).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FixedFootRig<T, const N: usize> {
+    /// The model.
+    pub chain: Chain<T, N>,
+    /// Joint angles, rad.
+    pub q: [T; N],
+    /// Joint rates, rad/s.
+    pub qd: [T; N],
+    /// Joint torques applied now (held until the next [`FixedFootRig::advance`]), N m.
+    pub tau: [T; N],
+}
+
+impl<T: Real, const N: usize> FixedFootRig<T, N> {
+    /// The rig at rest at angles `q`, no torques applied.
+    pub fn at_rest(chain: Chain<T, N>, q: [T; N]) -> Self {
+        Self {
+            chain,
+            q,
+            qd: [T::zero(); N],
+            tau: [T::zero(); N],
+        }
+    }
+
+    /// The sensor readings under the torques applied now. `None` if the model is degenerate.
+    pub fn read(&self) -> Option<RigReading<T, N>> {
+        let qdd = forward_dynamics(&self.chain, &self.q, &self.qd, &self.tau)?;
+        let joints = JointState {
+            q: self.q,
+            qd: self.qd,
+            qdd,
+        };
+        let state = forward_kinematics(&self.chain, &joints);
+        let reaction = crate::reaction::ground_reaction(&self.chain, &state);
+        let zmp = crate::reaction::zmp_from_motion(&self.chain, &state);
+        let corner_forces = match zmp {
+            Some(p) => {
+                crate::cop::corner_forces_for(&self.chain.foot, reaction.normal, p, T::zero())
+            }
+            None => [T::zero(); 4],
+        };
+        Some(RigReading {
+            joints,
+            reaction,
+            zmp,
+            corner_forces,
+        })
+    }
+
+    /// Applies `tau` (N m) and integrates for `dt` (s) in `substeps` RK4 steps. Returns
+    /// `false` (state unchanged) if the model is degenerate.
+    pub fn advance(&mut self, tau: [T; N], dt: T, substeps: usize) -> bool {
+        self.tau = tau;
+        let h = dt / T::lit(substeps.max(1) as f64);
+        let (mut q, mut qd) = (self.q, self.qd);
+        for _ in 0..substeps.max(1) {
+            match rk4_step(&self.chain, &q, &qd, &tau, h) {
+                Some(next) => (q, qd) = next,
+                None => return false,
+            }
+        }
+        (self.q, self.qd) = (q, qd);
+        true
+    }
+}

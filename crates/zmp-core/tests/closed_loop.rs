@@ -10,8 +10,8 @@
 
 mod common;
 use zmp_core::{
-    ControllerConfig, JointState, MomentumController, TangentialForce, TickInput, cop, dynamics,
-    forward_kinematics, momentum, reaction, reference::DESKTOP_LEG,
+    ControllerConfig, MomentumController, TangentialForce, TickInput, dynamics::FixedFootRig,
+    forward_kinematics, momentum, reference::DESKTOP_LEG,
 };
 
 const DT: f64 = 1e-3;
@@ -55,28 +55,26 @@ fn run(
     config.tangential_force = tangential;
     config.torque_limit = 10.0;
     let mut ctl = MomentumController::new(chain, config).unwrap();
-    let (mut q, mut qd) = ([0.0, 0.0], [0.0, 0.0]);
-    // The torques applied during the previous tick (what the sensors see now).
-    let mut tau = [0.0, knee_servo(0.0, 0.0, 0.0)];
+    let mut rig = FixedFootRig::at_rest(chain, [0.0, 0.0]);
+    rig.tau = [0.0, knee_servo(0.0, 0.0, 0.0)];
     let mut samples = Vec::new();
     let mut clamped = 0;
     let ticks = (seconds / DT).round() as usize;
     for n in 0..ticks {
         let t = n as f64 * DT;
         // The ground reaction under the torques acting right now.
-        let qdd = dynamics::forward_dynamics(&chain, &q, &qd, &tau).unwrap();
-        let state = forward_kinematics(&chain, &JointState { q, qd, qdd });
-        let r = reaction::ground_reaction(&chain, &state);
-        let p = reaction::zmp_from_motion(&chain, &state).unwrap();
-        let forces = cop::corner_forces_for(&chain.foot, r.normal, p, 0.0);
+        let reading = rig.read().unwrap();
+        let forces = reading.corner_forces;
         assert!(
             forces.iter().all(|f| *f > 0.0),
-            "the foot would tip at t = {t}: p = {p}"
+            "the foot would tip at t = {t}: {reading:?}"
         );
+        let state = forward_kinematics(&chain, &reading.joints);
         let k_true = momentum::angular_momentum_psi(&chain, &state, phi1);
         let k_ref = if t >= 0.2 { k_ref_step } else { 0.0 };
         samples.push((t, k_true, k_ref));
 
+        let (q, qd) = (rig.q, rig.qd);
         let out = ctl.tick(&TickInput {
             q,
             qd,
@@ -87,10 +85,7 @@ fn run(
         if out.status.contains(zmp_core::Status::CLAMPED) {
             clamped += 1;
         }
-        tau = [out.ankle_torque, knee_servo(t, q[1], qd[1])];
-        for _ in 0..SUBSTEPS {
-            (q, qd) = dynamics::rk4_step(&chain, &q, &qd, &tau, DT / SUBSTEPS as f64).unwrap();
-        }
+        assert!(rig.advance([out.ankle_torque, knee_servo(t, q[1], qd[1])], DT, SUBSTEPS));
     }
     Run {
         samples,
