@@ -27,7 +27,12 @@ fn main() {
         let reading = rig.read().expect("the reference leg is not degenerate");
         let k_ref = if t < 1.0 { 0.0 } else { 0.005 };
         let (q, qd) = (rig.q, rig.qd);
-        let out = ctl.tick(&TickInput { q, qd, corner_forces: reading.corner_forces, k_ref });
+        let out = ctl.tick(&TickInput {
+            q,
+            qd,
+            corner_forces: reading.corner_forces,
+            k_ref,
+        });
         let knee_ref = 0.3 * (1.0 - (-t / 0.1f64).exp()) * (std::f64::consts::PI * t).sin();
         let knee = 8.0 * (knee_ref - q[1]) - 0.3 * qd[1];
         let state = forward_kinematics(&chain, &reading.joints);
