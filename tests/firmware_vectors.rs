@@ -1,0 +1,277 @@
+//! The test vectors of the Cortex-M4F firmware (`examples/firmware-m4`): an input sequence
+//! recorded from a closed-loop run of the desktop leg, and the host's f32 controller outputs
+//! for it, written as `examples/firmware-m4/src/vectors.rs`.
+//!
+//! `cargo test -p zmp-tests --test firmware_vectors` regenerates the file in memory and fails
+//! if the committed one differs; `ZMP_WRITE_VECTORS=1` with the same command rewrites it.
+//!
+//! The run: the leg (`reference::DESKTOP_LEG`) on a fixed foot, integrated in f64 with
+//! `dynamics::forward_dynamics` (four semi-implicit Euler substeps per 1 ms tick). The ankle
+//! gets the torque of the f32 `MomentumController` with its default configuration and
+//! `K_ref = 0` (a step to 0.002 N m s at 0.3 s); the knee is a PD servo on a 1 Hz, 0.3 rad
+//! sinusoid that fades in over 0.1 s. The controller sees what sensors give, rounded to f32:
+//! encoder angles quantised to 2^14 counts per turn, rates, and four corner forces made from
+//! the ground reaction and ZMP of the previous step with a deterministic +-20 mN noise. After
+//! the closed-loop ticks come ticks that drive the other paths of the tick: a large `K_ref`
+//! (clamp, saturation), an unloaded foot, negative and non-finite cell readings, non-finite
+//! joints and reference, and a recovery.
+
+use std::fmt::Write as _;
+use zmp_core::{
+    ControllerConfig, JointState, MomentumController, TickInput, TickOutput, dynamics,
+    forward_kinematics, reaction, reference::DESKTOP_LEG,
+};
+
+const DT: f64 = 1e-3;
+const SUBSTEPS: usize = 4;
+const CLOSED_LOOP_TICKS: usize = 500;
+const VECTORS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../examples/firmware-m4/src/vectors.rs"
+);
+
+/// A small deterministic generator (xorshift32) for the force noise.
+struct Noise(u32);
+
+impl Noise {
+    /// Uniform in [-1, 1).
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 17;
+        self.0 ^= self.0 << 5;
+        self.0 as f64 / 2_147_483_648.0 - 1.0
+    }
+}
+
+fn knee_servo(t: f64, q: f64, qd: f64) -> f64 {
+    use std::f64::consts::PI;
+    let (amp, w, t_in) = (0.3, 2.0 * PI, 0.1);
+    let (e, ed) = if t < t_in {
+        let a = PI * t / t_in;
+        (0.5 - 0.5 * a.cos(), 0.5 * PI / t_in * a.sin())
+    } else {
+        (1.0, 0.0)
+    };
+    let (s, c) = (w * t).sin_cos();
+    let (q_ref, qd_ref) = (amp * e * s, amp * (ed * s + e * w * c));
+    8.0 * (q_ref - q) + 0.3 * (qd_ref - qd)
+}
+
+/// Four corner forces (N) with total `normal` and centre of pressure `(p, 0)`, split between
+/// the heel and toe rows of the leg's corners, plus noise.
+fn corner_forces(normal: f64, p: f64, noise: &mut Noise) -> [f32; 4] {
+    let corners = &DESKTOP_LEG.foot.corners;
+    let (heel, toe) = (corners[0].x, corners[2].x);
+    let toe_share = ((p - heel) / (toe - heel)).clamp(0.0, 1.0);
+    let split = [1.0 - toe_share, 1.0 - toe_share, toe_share, toe_share];
+    split.map(|s| (0.5 * normal * s + 0.02 * noise.next()) as f32)
+}
+
+fn quantise_angle(q: f64) -> f32 {
+    let count = std::f64::consts::TAU / 16384.0;
+    ((q / count).round() * count) as f32
+}
+
+/// The input sequence and the host's f32 outputs for it.
+fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
+    let chain = DESKTOP_LEG;
+    let chain32 = chain.cast::<f32>();
+    let mut ctl = MomentumController::new(chain32, ControllerConfig::for_chain(&chain32))
+        .expect("the reference leg and the default configuration are valid");
+    let mut noise = Noise(0x2545_f491);
+    let (mut q, mut qd) = ([0.0_f64; 2], [0.0_f64; 2]);
+    let mut tau = [0.0, 0.0];
+    let mut rows = Vec::new();
+    for n in 0..CLOSED_LOOP_TICKS {
+        let t = n as f64 * DT;
+        let qdd = dynamics::forward_dynamics(&chain, &q, &qd, &tau).expect("M(q) is definite");
+        let state = forward_kinematics(&chain, &JointState { q, qd, qdd });
+        let r = reaction::ground_reaction(&chain, &state);
+        let p = reaction::zmp_from_motion(&chain, &state).expect("the foot is loaded");
+        let input = TickInput {
+            q: q.map(quantise_angle),
+            qd: qd.map(|v| v as f32),
+            corner_forces: corner_forces(r.normal, p, &mut noise),
+            k_ref: if t >= 0.3 { 0.002 } else { 0.0 },
+        };
+        let out = ctl.tick(&input);
+        rows.push((input, out));
+        tau = [out.ankle_torque as f64, knee_servo(t, q[1], qd[1])];
+        let h = DT / SUBSTEPS as f64;
+        for _ in 0..SUBSTEPS {
+            let qdd = dynamics::forward_dynamics(&chain, &q, &qd, &tau).expect("definite");
+            for i in 0..2 {
+                qd[i] += qdd[i] * h;
+                q[i] += qd[i] * h;
+            }
+        }
+    }
+    // The other paths, from the last closed-loop state (the plant is not integrated here).
+    let last = rows.last().expect("closed-loop ticks").0;
+    let mut special = |f: &dyn Fn(&mut TickInput<f32, 2>), count: usize| {
+        for _ in 0..count {
+            let mut input = last;
+            f(&mut input);
+            let out = ctl.tick(&input);
+            rows.push((input, out));
+        }
+    };
+    special(&|i| i.k_ref = -0.3, 4); // clamped at the toe
+    special(&|i| i.k_ref = 0.3, 4); // clamped at the heel
+    special(&|i| i.corner_forces = [0.1, 0.05, 0.1, 0.1], 3); // unloaded
+    special(&|i| i.corner_forces = [-0.3, 4.0, 0.0, 1.0], 2); // a negative cell
+    special(&|i| i.corner_forces[2] = f32::NAN, 2);
+    special(&|i| i.corner_forces[0] = f32::INFINITY, 1);
+    special(&|i| i.q[1] = f32::NAN, 2);
+    special(&|i| i.qd[0] = f32::NEG_INFINITY, 1);
+    special(&|i| i.k_ref = f32::NAN, 2);
+    special(&|i| i.q = [3.0, -2.5], 2); // far from upright: large gravity moment
+    special(&|i| i.corner_forces = [1e6, 1e6, 1e6, 1e6], 2); // absurd load
+    special(
+        &|i| {
+            i.corner_forces = [40.0, 40.0, 10.0, 10.0];
+            i.k_ref = 5.0;
+        },
+        2,
+    ); // heavy load, far-off reference: clamped and saturated
+    special(&|_| {}, 5); // recovery
+    rows
+}
+
+fn bits(x: f32) -> String {
+    format!("0x{:08x}", x.to_bits())
+}
+
+fn render(rows: &[(TickInput<f32, 2>, TickOutput<f32>)]) -> String {
+    let leg = DESKTOP_LEG.cast::<f32>();
+    let f = |x: f32| format!("f32::from_bits({})", bits(x));
+    let v = |p: zmp_core::Vec2<f32>| format!("Vec2::new({}, {})", f(p.x), f(p.y));
+    let mut s = String::new();
+    s.push_str(
+        "//! Test vectors of the firmware, generated by `tests/firmware_vectors.rs` (zmp-tests):\n\
+         //! do not edit; `ZMP_WRITE_VECTORS=1 cargo test -p zmp-tests --test firmware_vectors`\n\
+         //! rewrites this file. Floats are stored as their bits so NaN and infinities survive.\n\n\
+         use zmp_core::{Chain, Foot, Link, Sole, Vec2};\n\n",
+    );
+    let sole = &leg.foot.sole;
+    let link = |l: &zmp_core::Link<f32>| {
+        format!(
+            "Link {{ mass: {}, inertia: {}, com: {}, joint: {} }}",
+            f(l.mass),
+            f(l.inertia),
+            v(l.com),
+            v(l.joint)
+        )
+    };
+    let _ = writeln!(
+        s,
+        "/// `zmp_core::reference::DESKTOP_LEG` cast to f32.\n\
+         pub static LEG: Chain<f32, 2> = Chain {{\n    gravity: {},\n    foot: Foot {{\n        \
+         mass: {},\n        com: {},\n        ankle_height: {},\n        \
+         sole: Sole {{ heel: {}, toe: {}, right: {}, left: {} }},\n        \
+         corners: [{}, {}, {}, {}],\n    }},\n    links: [{}, {}],\n}};\n",
+        f(leg.gravity),
+        f(leg.foot.mass),
+        v(leg.foot.com),
+        f(leg.foot.ankle_height),
+        f(sole.heel),
+        f(sole.toe),
+        f(sole.right),
+        f(sole.left),
+        v(leg.foot.corners[0]),
+        v(leg.foot.corners[1]),
+        v(leg.foot.corners[2]),
+        v(leg.foot.corners[3]),
+        link(&leg.links[0]),
+        link(&leg.links[1]),
+    );
+    let _ = writeln!(
+        s,
+        "/// Ticks in the sequence ({CLOSED_LOOP_TICKS} closed-loop, the rest special paths).\n\
+         pub const TICKS: usize = {};\n",
+        rows.len()
+    );
+    s.push_str(
+        "/// Inputs per tick: `q[0], q[1], qd[0], qd[1], corner_forces[0..4], k_ref`.\n\
+         pub static INPUTS: [[u32; 9]; TICKS] = [\n",
+    );
+    for (i, _) in rows {
+        let vals = [i.q[0], i.q[1], i.qd[0], i.qd[1]]
+            .into_iter()
+            .chain(i.corner_forces)
+            .chain([i.k_ref]);
+        let row: Vec<String> = vals.map(bits).collect();
+        let _ = writeln!(s, "    [{}],", row.join(", "));
+    }
+    s.push_str(
+        "];\n\n/// Host outputs per tick: `ankle_torque, momentum, delta_prime_law, delta_prime,\n\
+         /// zmp_command, cop_x, cop_y, normal_force, tangential_force, gravity_moment`.\n\
+         pub static OUTPUTS: [[u32; 10]; TICKS] = [\n",
+    );
+    for (_, o) in rows {
+        let vals = [
+            o.ankle_torque,
+            o.momentum,
+            o.delta_prime_law,
+            o.delta_prime,
+            o.zmp_command,
+            o.cop_x,
+            o.cop_y,
+            o.normal_force,
+            o.tangential_force,
+            o.gravity_moment,
+        ];
+        let row: Vec<String> = vals.into_iter().map(bits).collect();
+        let _ = writeln!(s, "    [{}],", row.join(", "));
+    }
+    s.push_str("];\n\n/// Host status bits per tick (`Status::bits`).\npub static STATUS: [u8; TICKS] = [\n");
+    for chunk in rows.chunks(16) {
+        let row: Vec<String> = chunk
+            .iter()
+            .map(|(_, o)| o.status.bits().to_string())
+            .collect();
+        let _ = writeln!(s, "    {},", row.join(", "));
+    }
+    s.push_str("];\n");
+    s
+}
+
+#[test]
+fn firmware_vectors_are_current() {
+    let rows = generate();
+    // The sequence exercises every path it claims to.
+    let statuses: Vec<_> = rows.iter().map(|(_, o)| o.status).collect();
+    use zmp_core::Status;
+    for flag in [
+        Status::CLAMPED,
+        Status::SATURATED,
+        Status::UNLOADED,
+        Status::INVALID_FORCE,
+        Status::INVALID_JOINT,
+        Status::INVALID_REFERENCE,
+    ] {
+        assert!(
+            statuses.iter().any(|s| s.contains(flag)),
+            "no tick with {flag:?}"
+        );
+    }
+    let ok = statuses[..CLOSED_LOOP_TICKS]
+        .iter()
+        .filter(|s| s.is_ok())
+        .count();
+    assert!(
+        ok > CLOSED_LOOP_TICKS * 9 / 10,
+        "closed loop mostly unclamped: {ok} ok"
+    );
+
+    let text = render(&rows);
+    if std::env::var_os("ZMP_WRITE_VECTORS").is_some() {
+        std::fs::write(VECTORS, &text).expect("write the vectors");
+        return;
+    }
+    let committed = std::fs::read_to_string(VECTORS).unwrap_or_default();
+    assert!(
+        committed == text,
+        "{VECTORS} is stale: run `ZMP_WRITE_VECTORS=1 cargo test -p zmp-tests --test firmware_vectors`"
+    );
+}
