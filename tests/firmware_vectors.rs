@@ -187,8 +187,10 @@ fn render(rows: &[(TickInput<f32, 2>, TickOutput<f32>)]) -> String {
     );
     let _ = writeln!(
         s,
-        "/// Ticks in the sequence ({CLOSED_LOOP_TICKS} closed-loop, the rest special paths).\n\
-         pub const TICKS: usize = {};\n",
+        "/// Ticks in the sequence: first the closed-loop ones, then the special paths.\n\
+         pub const TICKS: usize = {};\n\n\
+         /// The closed-loop ticks at the start of the sequence.\n\
+         pub const CLOSED_LOOP_TICKS: usize = {CLOSED_LOOP_TICKS};\n",
         rows.len()
     );
     s.push_str(

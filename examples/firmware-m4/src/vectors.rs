@@ -17,8 +17,11 @@ pub static LEG: Chain<f32, 2> = Chain {
     links: [Link { mass: f32::from_bits(0x3eb33333), inertia: f32::from_bits(0x3a449ba6), com: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x3da3d70a)), joint: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x00000000)) }, Link { mass: f32::from_bits(0x3ee66666), inertia: f32::from_bits(0x3a9d4952), com: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x3dcccccd)), joint: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x3e23d70a)) }],
 };
 
-/// Ticks in the sequence (500 closed-loop, the rest special paths).
+/// Ticks in the sequence: first the closed-loop ones, then the special paths.
 pub const TICKS: usize = 532;
+
+/// The closed-loop ticks at the start of the sequence.
+pub const CLOSED_LOOP_TICKS: usize = 500;
 
 /// Inputs per tick: `q[0], q[1], qd[0], qd[1], corner_forces[0..4], k_ref`.
 pub static INPUTS: [[u32; 9]; TICKS] = [
