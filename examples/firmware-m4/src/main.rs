@@ -142,8 +142,9 @@ fn main() -> ! {
     let (gross, overhead) = (instructions(timed), instructions(baseline));
     let net = gross.saturating_sub(overhead);
     hprintln!(
-        "{} ticks: {} instructions ({} loop overhead): {}.{:02} instructions per tick",
+        "{} ticks ({} closed-loop): {} instructions ({} loop overhead): {}.{:02} per tick",
         n,
+        vectors::CLOSED_LOOP_TICKS,
         gross,
         overhead,
         net / n,
