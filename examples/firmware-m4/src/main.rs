@@ -126,6 +126,11 @@ fn main() -> ! {
         }
     );
 
+    hprintln!(
+        "controller state: {} bytes (model, configuration, filter)",
+        core::mem::size_of::<MomentumController<f32, 2>>()
+    );
+
     // Timed pass: the ticks alone, then the same loop without the tick (its overhead).
     let mut ctl = controller();
     let timed = counts(|| {
@@ -173,10 +178,12 @@ fn main() -> ! {
             bad += 1;
             if bad <= 5 {
                 hprintln!(
-                    "mismatch at tick {}: {:?} vs host {:?}",
+                    "mismatch at tick {}: status {:?} vs host {:?}, outputs {:?} vs host bits {:?}",
                     k,
                     out.status,
-                    want_status
+                    want_status,
+                    fields(&out).map(f32::to_bits),
+                    want
                 );
             }
         }
