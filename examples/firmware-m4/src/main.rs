@@ -131,30 +131,34 @@ fn main() -> ! {
         core::mem::size_of::<MomentumController<f32, 2>>()
     );
 
-    // Timed pass: the ticks alone, then the same loop without the tick (its overhead).
+    // Timed pass: the ticks alone, then the same loop without the tick (its overhead);
+    // the closed-loop ticks (the law applied) and the special-path ticks apart.
     let mut ctl = controller();
-    let timed = counts(|| {
-        for row in vectors::INPUTS.iter() {
-            black_box(tick(&mut ctl, &input(black_box(row))));
-        }
-    });
-    let baseline = counts(|| {
-        for row in vectors::INPUTS.iter() {
-            black_box(input(black_box(row)));
-        }
-    });
-    let n = vectors::TICKS as u32;
-    let (gross, overhead) = (instructions(timed), instructions(baseline));
-    let net = gross.saturating_sub(overhead);
-    hprintln!(
-        "{} ticks ({} closed-loop): {} instructions ({} loop overhead): {}.{:02} per tick",
-        n,
-        vectors::CLOSED_LOOP_TICKS,
-        gross,
-        overhead,
-        net / n,
-        (net % n) * 100 / n
-    );
+    let (law, special) = vectors::INPUTS.split_at(vectors::CLOSED_LOOP_TICKS);
+    for (what, rows) in [("closed-loop", law), ("special-path", special)] {
+        let timed = counts(|| {
+            for row in rows {
+                black_box(tick(&mut ctl, &input(black_box(row))));
+            }
+        });
+        let baseline = counts(|| {
+            for row in rows {
+                black_box(input(black_box(row)));
+            }
+        });
+        let n = rows.len() as u32;
+        let (gross, overhead) = (instructions(timed), instructions(baseline));
+        let net = gross.saturating_sub(overhead);
+        hprintln!(
+            "{} {} ticks: {} instructions ({} loop overhead): {}.{:02} per tick",
+            n,
+            what,
+            gross,
+            overhead,
+            net / n,
+            (net % n) * 100 / n
+        );
+    }
 
     // Checked pass, from a fresh controller (the filter state matters).
     let mut ctl = controller();
@@ -190,7 +194,7 @@ fn main() -> ! {
     }
     hprintln!(
         "compared {} ticks x 10 outputs: {} bit-exact, worst {} ulp, tolerance {}",
-        n,
+        vectors::TICKS,
         exact,
         worst_ulp,
         "1e-6 + 1e-5 |host|"
