@@ -10,6 +10,8 @@
 //! `cargo bench -p zmp-benches --bench controller`. Parts:
 //! - `cop`: calibration and centre of pressure from the four cells;
 //! - `k_estimate`: forward kinematics from `(q, qd)` and `K_Psi` (`angular_momentum_psi`);
+//! - `sin_cos`: the one trig call, `Real::sin_cos_rad` (two per tick for the leg: std/libm
+//!   for f64, the pure-f32 polynomial for f32);
 //! - `zmp_from_motion`: forward kinematics with accelerations and the ZMP of eqs. (3)–(4)
 //!   (not in the tick: the check of a ZMP against the motion).
 
@@ -89,6 +91,9 @@ fn bench_type<T: Real>(c: &mut Criterion, ty: &str) {
         let state = forward_kinematics(&chain, &joints);
         momentum::angular_momentum_psi(&chain, &state, phi1)
     });
+
+    let pitches: Vec<T> = inputs.iter().map(|i| i.q[0] + i.q[1]).collect();
+    cycle(c, &format!("sin_cos/{ty}"), &pitches, |x| x.sin_cos_rad());
 
     let joints = joint_states(&inputs);
     cycle(c, &format!("zmp_from_motion/{ty}"), &joints, |joints| {
