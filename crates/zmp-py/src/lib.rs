@@ -1,1 +1,62 @@
-//! Python bindings of zmp (issue 5: not yet built).
+//! # zmp-py: the Python module `zmp`
+//!
+//! The native half (`zmp._zmp`) of the Python package `zmp`, built by maturin
+//! (`pip install ./crates/zmp-py`). It exposes zmp-core, the physics and the momentum
+//! controller of *"A new control method for walking robots based on angular momentum"*:
+//!
+//! - [`leg::Leg`]: the planar chain (1 to 6 links above the foot), with kinematics, centre of
+//!   mass, `K_Psi` (eq. 8), ground reaction and ZMP from motion (eqs. 3–4), the CoP from four
+//!   corner forces, and the ankle torque for a wanted ZMP (eqs. 5–7). Each method takes one
+//!   state (`(n,)` arrays) or a whole trajectory (`(T, n)` arrays) and loops in Rust, with the
+//!   interpreter released for large batches.
+//! - [`controller::MomentumController`]: eq. 14 with gain `k`, per tick or over arrays.
+//! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
+//!
+//! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
+
+mod arrays;
+mod controller;
+mod errors;
+mod leg;
+mod rig;
+
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+
+/// Panics on purpose: lets the tests check that a Rust panic surfaces as a Python exception
+/// (`pyo3_runtime.PanicException`) instead of aborting the interpreter.
+#[pyfunction]
+fn _panic_for_tests() {
+    #[allow(clippy::panic)]
+    {
+        panic!("deliberate panic for the test suite");
+    }
+}
+
+/// The status bits of a controller tick, `(name, bit)` in bit order, from zmp-core.
+fn status_flags(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    let list = PyList::empty(py);
+    for bit in 0..8u8 {
+        let flag = zmp_core::Status::from_bits(1 << bit);
+        if let Some(name) = flag.names().next() {
+            list.append((name, flag.bits()))?;
+        }
+    }
+    Ok(list)
+}
+
+/// The native module `zmp._zmp`; users import `zmp`.
+#[pymodule]
+fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    m.add_class::<leg::Leg>()?;
+    m.add_class::<controller::MomentumController>()?;
+    m.add_class::<controller::StepResult>()?;
+    m.add_class::<rig::FixedFootRig>()?;
+    m.add("STATUS_FLAGS", status_flags(py)?)?;
+    m.add("DETACH_THRESHOLD", arrays::DETACH_THRESHOLD)?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,64 @@
+"""zmp: ZMP and angular-momentum control of a standing leg, from Rust (zmp-core).
+
+The paper: "A new control method for walking robots based on angular momentum". The ground
+reaction of a standing foot acts at the zero moment point (ZMP, eqs. 1-4); the ankle motor
+puts it where it wants (eqs. 5-7), and the ZMP is the actuating signal of a feedback loop on
+the angular momentum K about a point Psi a depth phi1 below the ankle (eqs. 8-14), so that
+dK/dt = k (K_ref - K) (eq. 15).
+
+Convention (REP-103): x forward, y left, z up; motion in the x-z plane; angles, rates,
+torques and angular momenta about +y (a positive pitch tilts an upright link forward, the
+paper's counter-clockwise quantities are our negative ones). Origin at the ankle, sole at
+z = -h. SI units throughout.
+
+- ``Leg``: the model (``Leg.desktop()``, ``Leg(foot, links)``, ``Leg.from_dict``), with
+  ``forward_kinematics``, ``center_of_mass``, ``angular_momentum`` (K_Psi, eq. 8),
+  ``gravity_moment``, ``ground_reaction``, ``zmp`` (eqs. 3-4), ``center_of_pressure``,
+  ``ankle_torque`` (eqs. 5-6), ``inverse_dynamics`` ...: one state ((n,) arrays) or a
+  trajectory ((T, n) arrays), looped in Rust.
+- ``MomentumController``: eq. 14 per tick (``step``) or over arrays (``run``).
+- ``FixedFootRig``: the analytic leg on a fixed foot, to close the loop without a simulator.
+- ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
+  ``ModelError``, ``InputError`` (each also a ``ValueError``).
+"""
+
+from __future__ import annotations
+
+import enum as _enum
+
+from . import _zmp
+from ._zmp import (
+    DETACH_THRESHOLD,
+    ConfigError,
+    FixedFootRig,
+    InputError,
+    Leg,
+    ModelError,
+    MomentumController,
+    StepResult,
+    ZmpError,
+    __version__,
+)
+
+#: The status flags of a controller tick, as an ``enum.IntFlag`` built from zmp-core's bits:
+#: CLAMPED (the wanted ZMP left the sole less its margin), SATURATED (torque limit),
+#: UNLOADED (F_N below the minimum), INVALID_JOINT / INVALID_FORCE / INVALID_REFERENCE
+#: (a non-finite input), OVERFLOW. Any INVALID_* or UNLOADED means the law was not applied
+#: and the torque is the safe zero. ``Status(result.status)`` decodes a ``StepResult``.
+Status = _enum.IntFlag(  # type: ignore[misc]
+    "Status", {name.upper(): bit for name, bit in _zmp.STATUS_FLAGS}, module=__name__
+)
+
+__all__ = [
+    "DETACH_THRESHOLD",
+    "ConfigError",
+    "FixedFootRig",
+    "InputError",
+    "Leg",
+    "ModelError",
+    "MomentumController",
+    "Status",
+    "StepResult",
+    "ZmpError",
+    "__version__",
+]

@@ -1,0 +1,504 @@
+//! `zmp.MomentumController` (paper eq. 14 with gain k) and its per-tick `zmp.StepResult`.
+
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use zmp_core::{
+    Calibration, ControllerConfig, MomentumController as Core, Status, TangentialForce, TickInput,
+    TickOutput,
+};
+
+use crate::arrays::{DETACH_THRESHOLD, Rows, Width, broadcast, output, rows};
+use crate::errors;
+use crate::leg::{AnyChain, Leg};
+use crate::{each_n, map_n};
+
+/// A zmp-core controller of 1 to 6 joints.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum AnyController {
+    N1(Core<f64, 1>),
+    N2(Core<f64, 2>),
+    N3(Core<f64, 3>),
+    N4(Core<f64, 4>),
+    N5(Core<f64, 5>),
+    N6(Core<f64, 6>),
+}
+
+fn tick<const N: usize>(
+    c: &mut Core<f64, N>,
+    q: &Rows,
+    qd: &Rows,
+    f: &Rows,
+    k_ref: f64,
+    i: usize,
+) -> TickOutput<f64> {
+    c.tick(&TickInput {
+        q: q.arr(i),
+        qd: qd.arr(i),
+        corner_forces: f.arr(i),
+        k_ref,
+    })
+}
+
+/// The names of the flags set in `bits`, in bit order.
+fn flag_names(bits: u8) -> Vec<&'static str> {
+    Status::from_bits(bits).names().collect()
+}
+
+/// What one controller tick computed (zmp-core's `TickOutput`). Every field is finite.
+///
+/// - `ankle_torque`: the torque to command on the shank, about +y, after saturation, N m.
+/// - `momentum`: the estimated K_Psi (eq. 8) from the encoders, N m s.
+/// - `delta_prime_law`, `delta_prime`: point P (eq. 11) from the law (eq. 14) before and after
+///   the sole clamp, m.
+/// - `zmp_command`: the ZMP on the ground the commanded torque produces, m.
+/// - `cop_x`, `cop_y`: the measured centre of pressure, m; `normal_force` F_N, N.
+/// - `tangential_force`: the estimated F_T, N; `gravity_moment`: g sum m_i x_i, N m.
+/// - `status`: the status bits (`zmp.Status`); `flags`: their names; `law_applied`.
+#[pyclass(frozen, module = "zmp", get_all, eq)]
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepResult {
+    ankle_torque: f64,
+    momentum: f64,
+    delta_prime_law: f64,
+    delta_prime: f64,
+    zmp_command: f64,
+    cop_x: f64,
+    cop_y: f64,
+    normal_force: f64,
+    tangential_force: f64,
+    gravity_moment: f64,
+    status: u8,
+}
+
+impl From<TickOutput<f64>> for StepResult {
+    fn from(o: TickOutput<f64>) -> Self {
+        Self {
+            ankle_torque: o.ankle_torque,
+            momentum: o.momentum,
+            delta_prime_law: o.delta_prime_law,
+            delta_prime: o.delta_prime,
+            zmp_command: o.zmp_command,
+            cop_x: o.cop_x,
+            cop_y: o.cop_y,
+            normal_force: o.normal_force,
+            tangential_force: o.tangential_force,
+            gravity_moment: o.gravity_moment,
+            status: o.status.bits(),
+        }
+    }
+}
+
+const FIELDS: [&str; 10] = [
+    "ankle_torque",
+    "momentum",
+    "delta_prime_law",
+    "delta_prime",
+    "zmp_command",
+    "cop_x",
+    "cop_y",
+    "normal_force",
+    "tangential_force",
+    "gravity_moment",
+];
+
+impl StepResult {
+    fn values(&self) -> [f64; 10] {
+        [
+            self.ankle_torque,
+            self.momentum,
+            self.delta_prime_law,
+            self.delta_prime,
+            self.zmp_command,
+            self.cop_x,
+            self.cop_y,
+            self.normal_force,
+            self.tangential_force,
+            self.gravity_moment,
+        ]
+    }
+}
+
+#[pymethods]
+impl StepResult {
+    #[new]
+    #[allow(clippy::too_many_arguments)]
+    fn py_new(
+        ankle_torque: f64,
+        momentum: f64,
+        delta_prime_law: f64,
+        delta_prime: f64,
+        zmp_command: f64,
+        cop_x: f64,
+        cop_y: f64,
+        normal_force: f64,
+        tangential_force: f64,
+        gravity_moment: f64,
+        status: u8,
+    ) -> Self {
+        Self {
+            ankle_torque,
+            momentum,
+            delta_prime_law,
+            delta_prime,
+            zmp_command,
+            cop_x,
+            cop_y,
+            normal_force,
+            tangential_force,
+            gravity_moment,
+            status: Status::from_bits(status).bits(),
+        }
+    }
+
+    /// The names of the status flags set (e.g. `("clamped", "saturated")`); empty when OK.
+    #[getter]
+    fn flags(&self) -> Vec<&'static str> {
+        flag_names(self.status)
+    }
+
+    /// True if the law was applied (foot loaded, every input valid).
+    #[getter]
+    fn law_applied(&self) -> bool {
+        Status::from_bits(self.status).law_applied()
+    }
+
+    /// Every field as a dict (plus `flags`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in FIELDS.iter().zip(self.values()) {
+            d.set_item(*k, v)?;
+        }
+        d.set_item("status", self.status)?;
+        d.set_item("flags", self.flags())?;
+        Ok(d)
+    }
+
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let s = slf.get();
+        let mut args: Vec<Bound<'py, PyAny>> = s
+            .values()
+            .iter()
+            .map(|v| pyo3::types::PyFloat::new(py, *v).into_any())
+            .collect();
+        args.push(pyo3::types::PyInt::new(py, s.status).into_any());
+        Ok((py.get_type::<Self>().into_any(), PyTuple::new(py, args)?))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "StepResult(ankle_torque={}, momentum={}, zmp_command={}, normal_force={}, flags={:?})",
+            self.ankle_torque,
+            self.momentum,
+            self.zmp_command,
+            self.normal_force,
+            self.flags()
+        )
+    }
+}
+
+/// The momentum controller (paper Section 4, eq. 14 with gain k, our sign convention):
+/// delta'_cmd = (g sum m_i x_i + k (K_Psi - K_ref)) / F_N, so that dK/dt = k (K_ref - K)
+/// (eq. 15); the ZMP it asks for is clamped into the sole less a margin, and the ankle torque
+/// tau = m_0 g x_0 - phi1 F_T - F_N delta' (eq. 6) saturated at the torque limit.
+///
+/// `MomentumController(leg, *, gain, phi1, sole_margin, torque_limit, min_normal_force, dt,
+/// tangential_force, ft_cutoff, calibration_gain, calibration_offset)`; every keyword left out
+/// takes zmp-core's default for the leg (`ControllerConfig::for_chain`):
+///
+/// - gain k (1/s), phi1 (m, depth of Psi below the ankle; default h), sole_margin (m),
+///   torque_limit (N m), min_normal_force (N), dt (s, the tick period);
+/// - tangential_force: "momentum_derivative" (F_T = dP_x/dt, low-pass at ft_cutoff Hz) or
+///   "zero" (quasi-static F_T = 0);
+/// - calibration_gain (N per raw unit) and calibration_offset (raw units), 4 each: the corner
+///   cells' f_k = gain_k (raw_k - offset_k).
+///
+/// A refused configuration raises `zmp.ConfigError` (a refused model `zmp.ModelError`).
+/// Pickling keeps the leg and the configuration; the F_T filter restarts as after `reset()`.
+#[pyclass(module = "zmp")]
+pub struct MomentumController {
+    ctl: AnyController,
+    leg: Py<Leg>,
+}
+
+fn parse_config(chain: &AnyChain, kw: &Bound<'_, PyDict>) -> PyResult<ControllerConfig<f64>> {
+    let mut cfg: ControllerConfig<f64> =
+        each_n!(chain, AnyChain, c => ControllerConfig::for_chain(c));
+    let num = |key: &str| -> PyResult<Option<f64>> {
+        match kw.get_item(key)? {
+            Some(v) if !v.is_none() => v
+                .extract::<f64>()
+                .map(Some)
+                .map_err(|_| errors::err(errors::Kind::Config, format!("{key} must be a number"))),
+            _ => Ok(None),
+        }
+    };
+    let four = |key: &str| -> PyResult<Option<[f64; 4]>> {
+        match kw.get_item(key)? {
+            Some(v) if !v.is_none() => {
+                let v: Vec<f64> = v.extract().map_err(|_| {
+                    errors::err(errors::Kind::Config, format!("{key} must be 4 numbers"))
+                })?;
+                v.try_into().map(Some).map_err(|_| {
+                    errors::err(errors::Kind::Config, format!("{key} must be 4 numbers"))
+                })
+            }
+            _ => Ok(None),
+        }
+    };
+    const KEYS: [&str; 10] = [
+        "gain",
+        "phi1",
+        "sole_margin",
+        "torque_limit",
+        "min_normal_force",
+        "dt",
+        "tangential_force",
+        "ft_cutoff",
+        "calibration_gain",
+        "calibration_offset",
+    ];
+    for key in kw.keys() {
+        let key: String = key.extract()?;
+        if !KEYS.contains(&key.as_str()) {
+            return Err(errors::err(
+                errors::Kind::Config,
+                format!(
+                    "unknown controller option `{key}` (known: {})",
+                    KEYS.join(", ")
+                ),
+            ));
+        }
+    }
+    if let Some(v) = num("gain")? {
+        cfg.gain = v;
+    }
+    if let Some(v) = num("phi1")? {
+        cfg.phi1 = v;
+    }
+    if let Some(v) = num("sole_margin")? {
+        cfg.sole_margin = v;
+    }
+    if let Some(v) = num("torque_limit")? {
+        cfg.torque_limit = v;
+    }
+    if let Some(v) = num("min_normal_force")? {
+        cfg.min_normal_force = v;
+    }
+    if let Some(v) = num("dt")? {
+        cfg.dt = v;
+    }
+    let default_cutoff = match cfg.tangential_force {
+        TangentialForce::MomentumDerivative { cutoff } => cutoff,
+        TangentialForce::Zero => f64::NAN,
+    };
+    let cutoff = num("ft_cutoff")?;
+    let mode: Option<String> =
+        match kw.get_item("tangential_force")? {
+            Some(v) if !v.is_none() => Some(v.extract().map_err(|_| {
+                errors::err(errors::Kind::Config, "tangential_force must be a string")
+            })?),
+            _ => None,
+        };
+    cfg.tangential_force = match mode.as_deref() {
+        None | Some("momentum_derivative") => TangentialForce::MomentumDerivative {
+            cutoff: cutoff.unwrap_or(default_cutoff),
+        },
+        Some("zero") => {
+            if cutoff.is_some() {
+                return Err(errors::err(
+                    errors::Kind::Config,
+                    "ft_cutoff is only used with tangential_force=\"momentum_derivative\"",
+                ));
+            }
+            TangentialForce::Zero
+        }
+        Some(other) => {
+            return Err(errors::err(
+                errors::Kind::Config,
+                format!(
+                    "tangential_force must be \"momentum_derivative\" or \"zero\", not {other:?}"
+                ),
+            ));
+        }
+    };
+    let identity = Calibration::identity();
+    cfg.calibration = Calibration {
+        gain: four("calibration_gain")?.unwrap_or(identity.gain),
+        offset: four("calibration_offset")?.unwrap_or(identity.offset),
+    };
+    Ok(cfg)
+}
+
+impl MomentumController {
+    fn build(leg: Py<Leg>, kw: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let chain = leg.get().chain;
+        let cfg = parse_config(&chain, kw)?;
+        let ctl = map_n!(chain, AnyChain => AnyController, c => Core::new(c, cfg).map_err(errors::config)?);
+        Ok(Self { ctl, leg })
+    }
+
+    fn n(&self) -> usize {
+        self.leg.get().chain.n()
+    }
+
+    fn core_config(&self) -> ControllerConfig<f64> {
+        *each_n!(&self.ctl, AnyController, c => c.config())
+    }
+}
+
+#[pymethods]
+impl MomentumController {
+    #[new]
+    #[pyo3(signature = (leg, **config))]
+    fn py_new(py: Python<'_>, leg: Py<Leg>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let empty = PyDict::new(py);
+        Self::build(leg, config.unwrap_or(&empty))
+    }
+
+    /// A controller for `leg` from a configuration dict as returned by `config`.
+    #[staticmethod]
+    fn from_config(leg: Py<Leg>, config: &Bound<'_, PyDict>) -> PyResult<Self> {
+        Self::build(leg, config)
+    }
+
+    /// The leg the controller uses.
+    #[getter]
+    fn leg(&self, py: Python<'_>) -> Py<Leg> {
+        self.leg.clone_ref(py)
+    }
+
+    /// The configuration in force as a dict (the keywords of the constructor), SI units.
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.core_config();
+        let d = PyDict::new(py);
+        d.set_item("gain", c.gain)?;
+        d.set_item("phi1", c.phi1)?;
+        d.set_item("sole_margin", c.sole_margin)?;
+        d.set_item("torque_limit", c.torque_limit)?;
+        d.set_item("min_normal_force", c.min_normal_force)?;
+        d.set_item("dt", c.dt)?;
+        match c.tangential_force {
+            TangentialForce::Zero => d.set_item("tangential_force", "zero")?,
+            TangentialForce::MomentumDerivative { cutoff } => {
+                d.set_item("tangential_force", "momentum_derivative")?;
+                d.set_item("ft_cutoff", cutoff)?;
+            }
+        }
+        d.set_item("calibration_gain", c.calibration.gain.to_vec())?;
+        d.set_item("calibration_offset", c.calibration.offset.to_vec())?;
+        Ok(d)
+    }
+
+    /// Forgets the F_T filter state, as after power-up.
+    fn reset(&mut self) {
+        each_n!(&mut self.ctl, AnyController, c => c.reset());
+    }
+
+    /// One control tick (paper eq. 14). q (rad) and qd (rad/s): the n encoder angles and
+    /// rates; corner_forces: the 4 raw corner cell readings (calibrated by the
+    /// configuration, N); k_ref: the momentum reference K_ref, N m s. NaN or inf inputs are
+    /// allowed and give the safe zero torque with `invalid_*` flags. Returns a `StepResult`.
+    #[pyo3(signature = (q, qd, corner_forces, k_ref = 0.0))]
+    fn step(
+        &mut self,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        corner_forces: &Bound<'_, PyAny>,
+        k_ref: f64,
+    ) -> PyResult<StepResult> {
+        let n = self.n();
+        let q = rows(q, Width::Vector(n), "q")?;
+        let qd = rows(qd, Width::Vector(n), "qd")?;
+        let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
+        if broadcast(&[&q, &qd, &f])?.is_some() {
+            return Err(errors::input(
+                "step() takes one tick: q, qd of shape (n,) and corner_forces of shape (4,); use run() for a trajectory",
+            ));
+        }
+        let out = each_n!(&mut self.ctl, AnyController, c => tick(c, &q, &qd, &f, k_ref, 0));
+        Ok(out.into())
+    }
+
+    /// Runs the controller tick by tick over a trajectory of sensor readings, in Rust (the
+    /// GIL released for long runs), continuing from the current state. q (rad), qd (rad/s):
+    /// (T, n); corner_forces (N): (T, 4); k_ref (N m s): a float or (T,). Returns a dict of
+    /// (T,) float arrays named as the `StepResult` fields, `status` as uint8.
+    #[pyo3(signature = (q, qd, corner_forces, k_ref = None))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        corner_forces: &Bound<'py, PyAny>,
+        k_ref: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.n();
+        let q = rows(q, Width::Vector(n), "q")?;
+        let qd = rows(qd, Width::Vector(n), "qd")?;
+        let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
+        let k = match k_ref {
+            Some(k) if !k.is_none() => rows(k, Width::Scalar, "k_ref")?,
+            _ => Rows::single(&[0.0], "k_ref"),
+        };
+        let t = match broadcast(&[&q, &qd, &f, &k])? {
+            Some(t) if q.batch.is_some() && qd.batch.is_some() && f.batch.is_some() => t,
+            _ => {
+                return Err(errors::input(
+                    "run() takes trajectories: q, qd of shape (T, n), corner_forces of shape (T, 4); use step() for one tick",
+                ));
+            }
+        };
+        let mut ctl = self.ctl;
+        let mut work = move || {
+            let mut values = vec![0.0; t * FIELDS.len()];
+            let mut status = vec![0u8; t];
+            for (i, (chunk, s)) in values
+                .chunks_exact_mut(FIELDS.len())
+                .zip(status.iter_mut())
+                .enumerate()
+            {
+                let o = each_n!(&mut ctl, AnyController, c => tick(c, &q, &qd, &f, k.scalar(i), i));
+                chunk.copy_from_slice(&StepResult::from(o).values());
+                *s = o.status.bits();
+            }
+            (ctl, values, status)
+        };
+        let (ctl, values, status) = if t >= DETACH_THRESHOLD {
+            py.detach(work)
+        } else {
+            work()
+        };
+        self.ctl = ctl;
+        let d = PyDict::new(py);
+        for (j, name) in FIELDS.iter().enumerate() {
+            let column: Vec<f64> = values.chunks_exact(FIELDS.len()).map(|r| r[j]).collect();
+            d.set_item(*name, output(py, Some(t), &[], column)?)?;
+        }
+        d.set_item("status", numpy::PyArray1::from_vec(py, status))?;
+        Ok(d)
+    }
+
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let this = slf.borrow();
+        let ctor = py.get_type::<Self>().getattr("from_config")?;
+        let args = PyTuple::new(
+            py,
+            [
+                this.leg.clone_ref(py).into_any().into_bound(py),
+                this.config(py)?.into_any(),
+            ],
+        )?;
+        Ok((ctor, args))
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!("MomentumController({})", self.config(py)?.repr()?))
+    }
+}
