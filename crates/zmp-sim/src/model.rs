@@ -1,0 +1,396 @@
+//! The URDF loader: one file gives both the rapier bodies and the zmp-core chain.
+//!
+//! Conventions (documented in `models/leg.urdf`):
+//! - a serial chain of revolute joints about +y from the root link (the foot); every joint
+//!   origin has `rpy = 0`; every link frame has its origin at the joint that carries it;
+//! - the foot has a `<visual name="sole">` box: its x–y extent is the sole rectangle, its
+//!   bottom face the sole plane `z = -h`;
+//! - massless fixed children of the foot named `corner_0` .. `corner_3` are the corner force
+//!   sensors (on the sole plane, in the order of the readings);
+//! - massless fixed children named `point_<NAME>` are named points for disturbances;
+//! - `<dynamics damping friction>` is the default viscous (N m s/rad) and Coulomb (N m) joint
+//!   friction, `<limit effort>` the default torque limit (N m).
+
+use std::path::{Path, PathBuf};
+
+use zmp_core::{Chain, Foot, Link, Sole, Vec2};
+
+use crate::SimError;
+
+/// A rigid body of the model: its mass properties in its own (URDF link) frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodySpec {
+    /// The URDF link name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of mass in the link frame, m.
+    pub com: [f64; 3],
+    /// Inertia tensor about the COM in the link frame, kg m² (row-major).
+    pub inertia: [[f64; 3]; 3],
+}
+
+/// An actuated (revolute, about +y) joint of the chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpec {
+    /// The URDF joint name.
+    pub name: String,
+    /// Origin of the child frame in the parent frame, m.
+    pub origin: [f64; 3],
+    /// Lower and upper position limits, rad (`None` for a continuous joint).
+    pub limits: Option<[f64; 2]>,
+    /// Torque limit from `<limit effort>`, N m (0 if absent).
+    pub effort: f64,
+    /// Viscous friction from `<dynamics damping>`, N m s/rad.
+    pub damping: f64,
+    /// Coulomb friction from `<dynamics friction>`, N m.
+    pub friction: f64,
+}
+
+/// A named point on a body (a `point_<NAME>` link).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedPoint {
+    /// The name without the `point_` prefix (e.g. `A`).
+    pub name: String,
+    /// The body it is fixed to: 0 = the foot, `i` = `bodies[i]`.
+    pub body: usize,
+    /// Its position in that body's frame, m.
+    pub offset: [f64; 3],
+}
+
+/// A model loaded from URDF: a foot and a serial chain of revolute joints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotModel {
+    /// The file it was loaded from.
+    pub path: PathBuf,
+    /// The robot's name in the URDF.
+    pub name: String,
+    /// `bodies[0]` is the foot, `bodies[i]` the link on joint `i - 1`.
+    pub bodies: Vec<BodySpec>,
+    /// `joints[i]` connects `bodies[i]` (parent) to `bodies[i + 1]` (child); joint 0 is the ankle.
+    pub joints: Vec<JointSpec>,
+    /// The sole rectangle in the foot frame.
+    pub sole: Sole<f64>,
+    /// Ankle height `h` above the sole plane, m.
+    pub ankle_height: f64,
+    /// The corner sensors `(x, y)` on the sole plane, in the order of the readings.
+    pub corners: [Vec2<f64>; 4],
+    /// The named points.
+    pub points: Vec<NamedPoint>,
+}
+
+fn model_err(path: &Path, message: impl Into<String>) -> SimError {
+    SimError::Model {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+fn is_zero_rpy(pose: &urdf_rs::Pose) -> bool {
+    pose.rpy.iter().all(|v| *v == 0.0)
+}
+
+impl RobotModel {
+    /// Loads a model from a URDF file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
+        let path = path.as_ref();
+        if !path.is_file() {
+            return Err(SimError::ModelNotFound {
+                path: path.to_path_buf(),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Urdf {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::from_urdf_str(&text, path)
+    }
+
+    /// Parses a model from URDF text; `path` only names it in errors.
+    pub fn from_urdf_str(text: &str, path: impl AsRef<Path>) -> Result<Self, SimError> {
+        let path = path.as_ref();
+        let robot = urdf_rs::read_from_string(text).map_err(|e| SimError::Urdf {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::from_robot(&robot, path)
+    }
+
+    fn from_robot(robot: &urdf_rs::Robot, path: &Path) -> Result<Self, SimError> {
+        for link in &robot.links {
+            let mass = link.inertial.mass.value;
+            if mass < 0.0 || !mass.is_finite() {
+                return Err(SimError::NegativeMass {
+                    link: link.name.clone(),
+                    mass,
+                });
+            }
+        }
+        let find_link = |name: &str| robot.links.iter().find(|l| l.name == name);
+        let roots: Vec<&urdf_rs::Link> = robot
+            .links
+            .iter()
+            .filter(|l| !robot.joints.iter().any(|j| j.child.link == l.name))
+            .collect();
+        let [root] = roots.as_slice() else {
+            return Err(model_err(
+                path,
+                format!("expected exactly one root link, found {}", roots.len()),
+            ));
+        };
+
+        let body_of = |link: &urdf_rs::Link| -> Result<BodySpec, SimError> {
+            let inertial = &link.inertial;
+            if !is_zero_rpy(&inertial.origin) {
+                return Err(model_err(
+                    path,
+                    format!("link `{}`: inertial rpy must be 0", link.name),
+                ));
+            }
+            let i = &inertial.inertia;
+            Ok(BodySpec {
+                name: link.name.clone(),
+                mass: inertial.mass.value,
+                com: *inertial.origin.xyz,
+                inertia: [
+                    [i.ixx, i.ixy, i.ixz],
+                    [i.ixy, i.iyy, i.iyz],
+                    [i.ixz, i.iyz, i.izz],
+                ],
+            })
+        };
+
+        let mut bodies = vec![body_of(root)?];
+        let mut joints = Vec::new();
+        let mut corner_slots: [Option<[f64; 3]>; 4] = [None; 4];
+        let mut points = Vec::new();
+        let mut current = root.name.clone();
+        loop {
+            let body_index = bodies.len() - 1;
+            let mut next: Option<(&urdf_rs::Joint, &urdf_rs::Link)> = None;
+            for joint in robot.joints.iter().filter(|j| j.parent.link == current) {
+                let child = find_link(&joint.child.link).ok_or_else(|| {
+                    model_err(
+                        path,
+                        format!(
+                            "joint `{}`: unknown child `{}`",
+                            joint.name, joint.child.link
+                        ),
+                    )
+                })?;
+                if !is_zero_rpy(&joint.origin) {
+                    return Err(model_err(
+                        path,
+                        format!("joint `{}`: origin rpy must be 0", joint.name),
+                    ));
+                }
+                match joint.joint_type {
+                    urdf_rs::JointType::Fixed => {
+                        if child.inertial.mass.value > 0.0 {
+                            return Err(model_err(
+                                path,
+                                format!(
+                                    "fixed link `{}` has mass: merge it into `{current}`",
+                                    child.name
+                                ),
+                            ));
+                        }
+                        let offset = *joint.origin.xyz;
+                        if let Some(k) = child.name.strip_prefix("corner_") {
+                            let slot = k
+                                .parse::<usize>()
+                                .ok()
+                                .filter(|k| *k < 4 && body_index == 0)
+                                .ok_or_else(|| {
+                                    model_err(
+                                        path,
+                                        format!(
+                                            "`{}`: corners are corner_0..corner_3 on the foot",
+                                            child.name
+                                        ),
+                                    )
+                                })?;
+                            corner_slots[slot] = Some(offset);
+                        } else if let Some(name) = child.name.strip_prefix("point_") {
+                            points.push(NamedPoint {
+                                name: name.to_string(),
+                                body: body_index,
+                                offset,
+                            });
+                        }
+                    }
+                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                        if next.is_some() {
+                            return Err(model_err(
+                                path,
+                                format!(
+                                    "link `{current}` carries two actuated joints: only a serial chain is supported"
+                                ),
+                            ));
+                        }
+                        next = Some((joint, child));
+                    }
+                    _ => {
+                        return Err(model_err(
+                            path,
+                            format!(
+                                "joint `{}`: only revolute, continuous and fixed joints are supported",
+                                joint.name
+                            ),
+                        ));
+                    }
+                }
+            }
+            let Some((joint, child)) = next else { break };
+            let axis = *joint.axis.xyz;
+            if axis != [0.0, 1.0, 0.0] {
+                return Err(model_err(
+                    path,
+                    format!(
+                        "joint `{}`: the axis must be `0 1 0` (+y), not {axis:?}",
+                        joint.name
+                    ),
+                ));
+            }
+            let limits = match joint.joint_type {
+                urdf_rs::JointType::Revolute => Some([joint.limit.lower, joint.limit.upper]),
+                _ => None,
+            };
+            let dynamics = joint.dynamics.clone().unwrap_or_default();
+            joints.push(JointSpec {
+                name: joint.name.clone(),
+                origin: *joint.origin.xyz,
+                limits,
+                effort: joint.limit.effort,
+                damping: dynamics.damping,
+                friction: dynamics.friction,
+            });
+            bodies.push(body_of(child)?);
+            current = child.name.clone();
+        }
+        if joints.is_empty() {
+            return Err(model_err(path, "no revolute joint below the root link"));
+        }
+
+        let mut corners3 = [[0.0; 3]; 4];
+        for (k, slot) in corner_slots.iter().enumerate() {
+            corners3[k] = slot.ok_or_else(|| {
+                model_err(path, format!("corner sensor link `corner_{k}` is missing"))
+            })?;
+        }
+        let ankle_height = -corners3[0][2];
+        if corners3.iter().any(|c| (c[2] + ankle_height).abs() > 1e-9) {
+            return Err(model_err(
+                path,
+                "the corner sensors must lie on one plane z = -h",
+            ));
+        }
+        let sole = root
+            .visual
+            .iter()
+            .find(|v| v.name.as_deref() == Some("sole"))
+            .ok_or_else(|| model_err(path, "the foot has no <visual name=\"sole\"> box"))?;
+        let urdf_rs::Geometry::Box { size } = &sole.geometry else {
+            return Err(model_err(path, "the sole visual must be a box"));
+        };
+        let (o, s) = (*sole.origin.xyz, **size);
+        if ((o[2] - 0.5 * s[2]) + ankle_height).abs() > 1e-9 {
+            return Err(model_err(
+                path,
+                "the bottom of the sole box is not on the corner sensors' plane",
+            ));
+        }
+        let sole = Sole {
+            heel: o[0] - 0.5 * s[0],
+            toe: o[0] + 0.5 * s[0],
+            right: o[1] - 0.5 * s[1],
+            left: o[1] + 0.5 * s[1],
+        };
+        Ok(Self {
+            path: path.to_path_buf(),
+            name: robot.name.clone(),
+            bodies,
+            joints,
+            sole,
+            ankle_height,
+            corners: corners3.map(|c| Vec2::new(c[0], c[1])),
+            points,
+        })
+    }
+
+    /// Number of actuated joints (1 for the pendulum rig, 2 for the leg).
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Index of the joint named `name`.
+    pub fn joint_index(&self, name: &str) -> Result<usize, SimError> {
+        self.joints
+            .iter()
+            .position(|j| j.name == name)
+            .ok_or_else(|| SimError::MissingJoint {
+                name: name.to_string(),
+                available: self
+                    .joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+
+    /// The named point `name` (with or without its `point_` prefix).
+    pub fn point(&self, name: &str) -> Result<&NamedPoint, SimError> {
+        let bare = name.strip_prefix("point_").unwrap_or(name);
+        self.points
+            .iter()
+            .find(|p| p.name == bare)
+            .ok_or_else(|| SimError::MissingPoint {
+                name: name.to_string(),
+                available: self
+                    .points
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+
+    /// The zmp-core chain of this model with `N` links above the foot and gravity `g`
+    /// (m/s²), validated by zmp-core.
+    pub fn chain<const N: usize>(&self, gravity: f64) -> Result<Chain<f64, N>, SimError> {
+        if self.joints.len() != N {
+            return Err(model_err(
+                &self.path,
+                format!(
+                    "the model has {} actuated joints, not {N}",
+                    self.joints.len()
+                ),
+            ));
+        }
+        let foot_body = &self.bodies[0];
+        let links: [Link<f64>; N] = core::array::from_fn(|i| {
+            let body = &self.bodies[i + 1];
+            let joint = &self.joints[i];
+            Link {
+                mass: body.mass,
+                inertia: body.inertia[1][1],
+                com: Vec2::new(body.com[0], body.com[2]),
+                joint: Vec2::new(joint.origin[0], joint.origin[2]),
+            }
+        });
+        let chain = Chain {
+            gravity,
+            foot: Foot {
+                mass: foot_body.mass,
+                com: Vec2::new(foot_body.com[0], foot_body.com[2]),
+                ankle_height: self.ankle_height,
+                sole: self.sole,
+                corners: self.corners,
+            },
+            links,
+        };
+        chain.validate().map_err(SimError::Chain)?;
+        Ok(chain)
+    }
+}

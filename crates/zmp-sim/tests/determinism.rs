@@ -1,0 +1,55 @@
+//! The same configuration and seed give bit-identical samples.
+
+mod common;
+
+use zmp_sim::{Disturbance, Simulation, Waveform};
+
+fn config(seed: u64) -> zmp_sim::SimConfig {
+    let mut c = common::leg();
+    c.duration = 0.5;
+    c.seed = seed;
+    c.knee_servo.reference = Waveform::Sine {
+        offset: 0.0,
+        amplitude: 0.2,
+        frequency: 1.0,
+        phase: 0.0,
+    };
+    c.disturbances.push(Disturbance::Impulse {
+        point: "B".into(),
+        time: 0.2,
+        impulse: [0.005, 0.0, 0.0],
+    });
+    c
+}
+
+#[test]
+fn two_runs_are_identical() {
+    let a = Simulation::new(config(3)).unwrap().run();
+    let b = Simulation::new(config(3)).unwrap().run();
+    assert_eq!(a.samples.len(), 500);
+    assert_eq!(a, b);
+    let bits = |o: &zmp_sim::SimOutput| -> Vec<u64> {
+        o.samples
+            .iter()
+            .flat_map(|s| s.values())
+            .map(f64::to_bits)
+            .collect()
+    };
+    assert_eq!(bits(&a), bits(&b));
+}
+
+#[test]
+fn another_seed_gives_other_sensor_noise() {
+    let a = Simulation::new(config(3)).unwrap().run();
+    let b = Simulation::new(config(4)).unwrap().run();
+    assert_ne!(a.samples[100].corner_raw, b.samples[100].corner_raw);
+}
+
+#[test]
+fn the_columns_name_every_value() {
+    let out = Simulation::new(config(1)).unwrap().run();
+    assert_eq!(
+        out.samples[0].values().len(),
+        zmp_sim::Sample::COLUMNS.len()
+    );
+}
