@@ -1,0 +1,306 @@
+//! The real `zmp` binary: exit codes, error messages, the MCAP log read back with the mcap
+//! crate's reader and checked against an in-process simulation of the same file and seed.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn zmp(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_zmp"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn models() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models")
+        .canonicalize()
+        .unwrap()
+}
+
+/// A short leg scenario with a tap, written into `dir`.
+fn short_scenario(dir: &Path, extra_expect: &str) -> PathBuf {
+    let text = format!(
+        r#"
+[scenario]
+name = "short"
+description = "a short leg run for the CLI tests"
+
+[expect]
+fell = false
+{extra_expect}
+
+[sim]
+model = "{}/leg.urdf"
+duration = 0.3
+seed = 7
+
+[sim.knee_servo]
+kp = 8.0
+kd = 0.3
+reference = {{ kind = "sine", amplitude = 0.2, frequency = 1.0 }}
+
+[[sim.disturbances]]
+kind = "pulse"
+point = "B"
+time = 0.1
+duration = 0.02
+force = [0.5, 0.0, 0.0]
+"#,
+        models().display()
+    );
+    let path = dir.join("short.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn list_names_every_builtin() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = zmp(&["list"], dir.path());
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for name in [
+        "zmp-sawtooth",
+        "momentum-zero",
+        "taps",
+        "momentum-step",
+        "stiff-ankle-baseline",
+    ] {
+        assert!(out.contains(name), "{name} missing from:\n{out}");
+    }
+    assert!(!out.contains("broken"), "{out}");
+}
+
+#[test]
+fn every_builtin_validates() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in [
+        "zmp-sawtooth",
+        "momentum-zero",
+        "taps",
+        "momentum-step",
+        "stiff-ankle-baseline",
+    ] {
+        let o = zmp(&["validate", name], dir.path());
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn usage_and_configuration_errors_exit_2_and_name_line_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_eq!(zmp(&["frobnicate"], dir.path()).status.code(), Some(2));
+    let o = zmp(&["validate", "no-such-file.toml"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no-such-file.toml"), "{}", stderr(&o));
+
+    let path = short_scenario(dir.path(), "");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("seed = 7", "seed = 7\nsubstepz = 4");
+    std::fs::write(&path, &text).unwrap();
+    let o = zmp(&["validate", path.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("substepz"))
+        .unwrap()
+        + 1;
+    let e = stderr(&o);
+    assert!(
+        e.contains(&format!(":{line}:")) && e.contains("substepz"),
+        "{e}"
+    );
+
+    let text = text.replace("substepz = 4", "dt = -0.001");
+    std::fs::write(&path, &text).unwrap();
+    let o = zmp(&["validate", path.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    let line = text.lines().position(|l| l.starts_with("dt =")).unwrap() + 1;
+    assert!(e.contains("`dt`") && e.contains(&format!(":{line}")), "{e}");
+}
+
+#[test]
+fn failed_expectation_exits_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = short_scenario(dir.path(), "max_abs_k_error = 1e-12");
+    let o = zmp(
+        &["run", path.to_str().unwrap(), "-o", "x.mcap", "--no-plots"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("FAILED"));
+    assert!(
+        dir.path().join("x.mcap").exists(),
+        "the log is written even when expectations fail"
+    );
+}
+
+#[test]
+fn run_writes_a_log_that_matches_the_simulation() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = short_scenario(dir.path(), "");
+    let o = zmp(
+        &[
+            "run",
+            path.to_str().unwrap(),
+            "-o",
+            "run.mcap",
+            "--plots",
+            "plots",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints JSON");
+    assert_eq!(summary["summary"]["fell"], false);
+    assert_eq!(summary["summary"]["taps"], 1);
+
+    // The same file and seed in-process.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let doc: toml::Table = toml::from_str(&text).unwrap();
+    let config: zmp_sim::SimConfig = doc["sim"].clone().try_into().unwrap();
+    let expected = zmp_sim::Simulation::new(config).unwrap().run();
+    let ticks = expected.samples.len();
+    assert_eq!(ticks, 300);
+
+    let bytes = std::fs::read(dir.path().join("run.mcap")).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("the log is indexed");
+    let stats = summary.stats.as_ref().expect("statistics record");
+    let mut counts = std::collections::BTreeMap::new();
+    for (id, ch) in &summary.channels {
+        let schema = ch.schema.as_ref().expect("every channel has a schema");
+        assert_eq!(schema.encoding, "jsonschema");
+        assert_eq!(ch.message_encoding, "json");
+        counts.insert(ch.topic.clone(), stats.channel_message_counts[id]);
+        if ch.topic == "/tf" {
+            assert_eq!(schema.name, "foxglove.FrameTransforms");
+        }
+    }
+    for topic in [
+        "/joints",
+        "/corner_forces",
+        "/cop",
+        "/zmp",
+        "/momentum",
+        "/com",
+        "/torques",
+        "/controller_status",
+        "/tf",
+    ] {
+        assert_eq!(
+            counts.get(topic).copied(),
+            Some(ticks as u64),
+            "{topic}: {counts:?}"
+        );
+    }
+    assert!(
+        counts.get("/events").copied().unwrap_or(0) >= 2,
+        "tap start and end: {counts:?}"
+    );
+    assert_eq!(
+        summary.attachment_indexes.len(),
+        2,
+        "URDF and scenario attached"
+    );
+    assert_eq!(summary.metadata_indexes.len(), 1);
+
+    let mut k_true = Vec::new();
+    let mut frames = None;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        match m.channel.topic.as_str() {
+            "/momentum" => k_true.push((m.log_time, v["true"].as_f64().unwrap())),
+            "/tf" if frames.is_none() => frames = Some(v),
+            _ => {}
+        }
+    }
+    for (i, ((t, k), s)) in k_true.iter().zip(&expected.samples).enumerate() {
+        assert_eq!(*t, (s.time * 1e9).round() as u64, "tick {i}");
+        assert_eq!(
+            *k, s.momentum_true,
+            "tick {i}: K in the log = the simulation's"
+        );
+    }
+    let frames = frames.unwrap();
+    let children: Vec<&str> = frames["transforms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["child_frame_id"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        children.len(),
+        3,
+        "world -> foot -> shank -> upper link: {children:?}"
+    );
+
+    for fig in [
+        "fig04_zmp_tracking",
+        "fig09_joint_angles",
+        "fig10_momentum",
+        "fig11_zmp_in_sole",
+        "fig12_taps_torque",
+    ] {
+        for ext in ["png", "svg"] {
+            let p = dir.path().join("plots").join(format!("{fig}.{ext}"));
+            assert!(
+                std::fs::metadata(&p)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{}",
+                p.display()
+            );
+        }
+    }
+    // `zmp plot` draws the same figures from the log alone.
+    let o = zmp(&["plot", "run.mcap", "-o", "replot"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.path().join("replot/fig10_momentum.png").exists());
+}
+
+#[test]
+fn sweep_gives_one_row_per_combination() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = short_scenario(dir.path(), "");
+    let o = zmp(
+        &[
+            "sweep",
+            path.to_str().unwrap(),
+            "--set",
+            "sim.controller.gain=5,20",
+            "--set",
+            "sim.seed=1,2",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 5, "{out}");
+    assert!(
+        lines[0].contains("sim.controller.gain") && lines[0].contains("max_abs_k_error"),
+        "{}",
+        lines[0]
+    );
+    let o = zmp(
+        &["sweep", path.to_str().unwrap(), "--set", "sim.dt=-1"],
+        dir.path(),
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "a bad value is refused before anything runs"
+    );
+}
