@@ -4,6 +4,7 @@
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::{PyFloat, PyInt, PyList, PyTuple};
 
 use crate::errors;
 
@@ -101,6 +102,18 @@ fn shape_text(shape: &[usize]) -> String {
 
 /// Reads argument `name` as `width` numbers per sample (see [`Width`]).
 pub fn rows(obj: &Bound<'_, PyAny>, width: Width, name: &'static str) -> PyResult<Rows> {
+    // Fast paths for one state given as Python numbers (no numpy conversion).
+    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
+        if let Ok(v) = obj.extract::<f64>() {
+            return shaped(vec![v], &[], width, name);
+        }
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        if let Ok(v) = obj.extract::<Vec<f64>>() {
+            let len = v.len();
+            return shaped(v, &[len], width, name);
+        }
+    }
     let array = obj
         .extract::<PyArrayLikeDyn<'_, f64, AllowTypeChange>>()
         .map_err(|e| {
@@ -113,9 +126,16 @@ pub fn rows(obj: &Bound<'_, PyAny>, width: Width, name: &'static str) -> PyResul
             ))
         })?;
     let shape = array.shape().to_vec();
-    let view = array.as_array();
-    let data: Vec<f64> = view.iter().copied().collect();
-    let (w, batch) = match (width, shape.as_slice()) {
+    let data: Vec<f64> = match array.as_slice() {
+        Ok(slice) => slice.to_vec(),
+        Err(_) => array.as_array().iter().copied().collect(),
+    };
+    shaped(data, &shape, width, name)
+}
+
+/// Checks the shape of `data` against `width`.
+fn shaped(data: Vec<f64>, shape: &[usize], width: Width, name: &'static str) -> PyResult<Rows> {
+    let (w, batch) = match (width, shape) {
         (Width::Scalar, []) => (1, None),
         (Width::Scalar, [t]) => (1, Some(*t)),
         (Width::Vector(1), []) => (1, None),

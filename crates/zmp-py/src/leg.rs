@@ -249,6 +249,22 @@ impl Leg {
         rows(v, Width::Scalar, name)?.require_finite()
     }
 
+    fn momentum_about(
+        &self,
+        py: Python<'_>,
+        q: Rows,
+        qd: Rows,
+        point: Rows,
+    ) -> PyResult<Py<PyAny>> {
+        let t = broadcast(&[&q, &qd, &point])?;
+        let data = each_n!(&self.chain, AnyChain, c => compute(py, t, 1, |i, o| {
+            let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)).with_rates(qd.arr(i)));
+            let [px, pz] = point.arr::<2>(i);
+            o[0] = angular_momentum_about(c, &s, Vec2::new(px, pz));
+        }));
+        output(py, t, &[], data)
+    }
+
     /// The default minimum normal force of the controller (N), from zmp-core.
     pub fn default_min_normal_force(&self) -> f64 {
         each_n!(&self.chain, AnyChain, c => ControllerConfig::for_chain(c).min_normal_force)
@@ -493,8 +509,8 @@ impl Leg {
         if !phi1.is_finite() {
             return Err(errors::input("phi1 must be finite"));
         }
-        let point = PyTuple::new(py, [0.0, -phi1])?;
-        self.angular_momentum_about(py, q, qd, point.as_any())
+        let (q, qd) = (self.q(q)?, self.opt(Some(qd), "qd")?);
+        self.momentum_about(py, q, qd, Rows::single(&[0.0, -phi1], "point"))
     }
 
     /// Angular momentum about +y about the fixed point (x, z) (m, ankle frame), N m s:
@@ -509,13 +525,7 @@ impl Leg {
     ) -> PyResult<Py<PyAny>> {
         let (q, qd) = (self.q(q)?, self.opt(Some(qd), "qd")?);
         let point = rows(point, Width::Vector(2), "point")?.require_finite()?;
-        let t = broadcast(&[&q, &qd, &point])?;
-        let data = each_n!(&self.chain, AnyChain, c => compute(py, t, 1, |i, o| {
-            let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)).with_rates(qd.arr(i)));
-            let [px, pz] = point.arr::<2>(i);
-            o[0] = angular_momentum_about(c, &s, Vec2::new(px, pz));
-        }));
-        output(py, t, &[], data)
+        self.momentum_about(py, q, qd, point)
     }
 
     /// Gravity's moment about any point of the z axis, g sum_i m_i x_i (foot included), N m:
