@@ -57,16 +57,27 @@ fn flag_names(bits: u8) -> Vec<&'static str> {
 #[pyclass(frozen, module = "zmp", get_all, eq)]
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepResult {
+    /// Ankle torque to command on the shank, about +y, after saturation, N m (eq. 6).
     ankle_torque: f64,
+    /// Estimated K_Psi from the encoders, N m s (eq. 8; 0 if the encoders are invalid).
     momentum: f64,
+    /// Point P from the law (eq. 14) before the sole clamp, delta'_law, m.
     delta_prime_law: f64,
+    /// Point P after the sole clamp, delta', m (eq. 11).
     delta_prime: f64,
+    /// The ZMP on the ground the commanded torque produces, m (eqs. 5-6).
     zmp_command: f64,
+    /// Measured centre of pressure x, m (0 when unloaded or invalid; Section 3).
     cop_x: f64,
+    /// Measured centre of pressure y, m (0 when unloaded or invalid).
     cop_y: f64,
+    /// Measured total normal force F_N, N (0 when invalid).
     normal_force: f64,
+    /// Estimated tangential force F_T, N.
     tangential_force: f64,
+    /// Gravity moment g sum_i m_i x_i, N m (eq. 12).
     gravity_moment: f64,
+    /// The status bits (`zmp.Status`).
     status: u8,
 }
 

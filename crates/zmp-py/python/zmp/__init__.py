@@ -48,6 +48,11 @@ from ._zmp import (
 Status = _enum.IntFlag(  # type: ignore[misc]
     "Status", {name.upper(): bit for name, bit in _zmp.STATUS_FLAGS}, module=__name__
 )
+Status.__doc__ = """Status flags of a controller tick (paper Section 4 safe output), zmp-core's bits:
+CLAMPED (the wanted ZMP left the sole less its margin), SATURATED (ankle torque limit, N m),
+UNLOADED (F_N below the minimum, N), INVALID_JOINT / INVALID_FORCE / INVALID_REFERENCE (a
+non-finite input), OVERFLOW. Any INVALID_* or UNLOADED: the law was not applied and the
+torque is the safe zero. ``Status(result.status)`` decodes a StepResult."""
 
 __all__ = [
     "DETACH_THRESHOLD",

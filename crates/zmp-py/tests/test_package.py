@@ -1,0 +1,74 @@
+"""The package: stubs and py.typed ship, stubs match the module, everything is documented."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import numpy as np
+
+import zmp
+import zmp._zmp as native
+
+PKG = Path(zmp.__file__).parent
+
+
+def test_stubs_and_py_typed_ship():
+    assert (PKG / "py.typed").exists()
+    assert (PKG / "_zmp.pyi").exists()
+
+
+def _stub_names():
+    tree = ast.parse((PKG / "_zmp.pyi").read_text())
+    out = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            out[node.name] = {
+                n.name if isinstance(n, ast.FunctionDef) else n.target.id
+                for n in node.body
+                if isinstance(n, ast.FunctionDef)
+                or (isinstance(n, ast.AnnAssign) and isinstance(n.target, ast.Name))
+            }
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            out[node.target.id] = None
+    return out
+
+
+def test_stubs_match_the_module():
+    stubs = _stub_names()
+    public = {n for n in dir(native) if not n.startswith("_")} | {"__version__"}
+    assert set(stubs) - {"ArrayLike", "FloatOrArray"} == public
+    for cls, members in stubs.items():
+        if members is None:
+            continue
+        obj = getattr(native, cls)
+        runtime = {m for m in dir(obj) if not m.startswith("_")}
+        if isinstance(obj, type) and issubclass(obj, BaseException):
+            continue
+        assert members - {"__init__"} == runtime, cls
+
+
+def test_everything_is_documented():
+    for name in zmp.__all__:
+        obj = getattr(zmp, name)
+        if isinstance(obj, type):
+            assert obj.__doc__, name
+            if issubclass(obj, BaseException) or obj is zmp.Status:
+                continue
+            for m in vars(obj):
+                if not m.startswith("_"):
+                    assert getattr(obj, m).__doc__, f"{name}.{m}"
+    for m in ("zmp", "angular_momentum", "center_of_pressure", "ankle_torque"):
+        doc = getattr(zmp.Leg, m).__doc__
+        assert "eq" in doc or "Section" in doc, m
+    assert "eq. 14" in zmp.MomentumController.__doc__
+
+
+def test_lists_numbers_and_arrays_agree():
+    leg = zmp.Leg.desktop()
+    q, qd = [0.1, -0.3], [0.5, 2]
+    a = leg.angular_momentum(q, qd)
+    assert a == leg.angular_momentum(np.array(q), np.array(qd, float))
+    assert a == leg.angular_momentum(tuple(q), tuple(qd))
+    assert a == leg.angular_momentum(np.array([q]), np.array([qd]))[0]
+    assert leg.ankle_torque(0.01, 0, 10) == leg.ankle_torque(np.float64(0.01), np.array(0.0), 10.0)
