@@ -94,11 +94,39 @@ fn ankle_friction_leaves_a_small_steady_error() {
     // forward rotation, and an ankle torque error tau_f shifts dK/dt by -tau_f, so the
     // equilibrium sits about tau_f / k below K_ref.
     assert!(spread < 0.05 * K_REF, "not converged: spread {spread}");
-    assert!(error.abs() < 0.3 * K_REF, "steady error {error}");
     assert!(
         error < -0.01 * K_REF,
         "friction must leave K below K_ref (error {error})"
     );
+    let predicted = -coulomb / 10.0;
+    assert!(
+        (error - predicted).abs() < 0.3 * predicted.abs(),
+        "steady error {error}, predicted {predicted}"
+    );
+}
+
+#[test]
+fn the_paper_leg_with_real_sensors_tracks_k_ref_with_a_small_error() {
+    // The URDF's ankle friction (0.004 N m Coulomb + 5e-4 N m s/rad viscous), the FSR and
+    // encoder models, K_ref = 0.005 N m s from t = 0.1 s (Fig. 13).
+    let mut config = common::leg();
+    config.duration = 0.8;
+    config.k_ref = Waveform::Step {
+        before: 0.0,
+        after: K_REF,
+        time: 0.1,
+    };
+    let out = Simulation::new(config).unwrap().run();
+    assert!(out.fall_time.is_none(), "{:?}", out.events);
+    let tail: Vec<&Sample> = out.samples.iter().filter(|s| s.time > 0.6).collect();
+    let mean = tail.iter().map(|s| s.momentum_true).sum::<f64>() / tail.len() as f64;
+    let estimated = tail.iter().map(|s| s.momentum).sum::<f64>() / tail.len() as f64;
+    let error = mean - K_REF;
+    println!(
+        "URDF ankle friction, real sensors, K_ref {K_REF}: steady K = {mean:.6} (estimate {estimated:.6}) N m s, error {error:.6} ({:.1} %)",
+        100.0 * error / K_REF
+    );
+    assert!(error.abs() < 0.2 * K_REF, "steady error {error}");
 }
 
 #[test]

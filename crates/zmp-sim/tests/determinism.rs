@@ -53,3 +53,10 @@ fn the_columns_name_every_value() {
         zmp_sim::Sample::COLUMNS.len()
     );
 }
+
+#[test]
+fn the_simulation_can_move_between_threads() {
+    fn send<T: Send>() {}
+    send::<Simulation>();
+    send::<zmp_sim::SimOutput>();
+}
