@@ -30,10 +30,10 @@
 //! valid.
 
 use crate::{
-    Calibration, Chain, CopReading, ModelError, Real, Status,
+    Calibration, Chain, CopReading, JointState, ModelError, Real, Status,
     ankle::ankle_torque_for_point_p,
     cop::center_of_pressure,
-    kinematics::forward_kinematics_velocities,
+    forward_kinematics,
     momentum::{angular_momentum_psi, gravity_moment, linear_momentum},
     reaction::GroundReaction,
 };
@@ -330,7 +330,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             return out;
         }
 
-        let state = forward_kinematics_velocities(chain, &input.q, &input.qd);
+        let state = forward_kinematics(chain, &JointState::at_rest(input.q).with_rates(input.qd));
         let momentum = angular_momentum_psi(chain, &state, cfg.phi1);
         let gravity = gravity_moment(chain, &state);
         let momentum_x = linear_momentum(chain, &state).x;

@@ -116,27 +116,6 @@ pub fn forward_kinematics<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     joints: &JointState<T, N>,
 ) -> ChainState<T, N> {
-    kinematics::<T, N, true>(chain, &joints.q, &joints.qd, &joints.qdd)
-}
-
-/// Forward kinematics of positions and velocities only (accelerations left at zero): what the
-/// controller tick needs for `K_Psi` (eq. 8), the gravity moment and `P_x`, at less cost. The
-/// positions and velocities are bit-identical to those of [`forward_kinematics`].
-pub fn forward_kinematics_velocities<T: Real, const N: usize>(
-    chain: &Chain<T, N>,
-    q: &[T; N],
-    qd: &[T; N],
-) -> ChainState<T, N> {
-    kinematics::<T, N, false>(chain, q, qd, &[T::zero(); N])
-}
-
-#[inline(always)]
-fn kinematics<T: Real, const N: usize, const ACC: bool>(
-    chain: &Chain<T, N>,
-    q: &[T; N],
-    qd: &[T; N],
-    qdd: &[T; N],
-) -> ChainState<T, N> {
     let mut out = ChainState {
         links: [BodyState::still(Vec2::zeros()); N],
     };
@@ -147,36 +126,30 @@ fn kinematics<T: Real, const N: usize, const ACC: bool>(
     let mut origin_vel = Vec2::zeros();
     let mut origin_acc = Vec2::zeros();
     let links = chain.links.iter().zip(out.links.iter_mut());
-    let coords = q.iter().zip(qd.iter()).zip(qdd.iter());
+    let coords = joints.q.iter().zip(joints.qd.iter()).zip(joints.qdd.iter());
     for ((link, body), ((q, qd), qdd)) in links.zip(coords) {
         // Joint position in the parent frame, carried by the parent's motion.
         let j = rotate(sin, cos, &link.joint);
         let joint = origin + j;
         let joint_vel = origin_vel + cross_y(rate, &j);
-        let parent_rate = rate;
+        let joint_acc = origin_acc + cross_y(acc, &j) - j * (rate * rate);
         pitch += *q;
         rate += *qd;
+        acc += *qdd;
         (sin, cos) = pitch.sin_cos_rad();
         let c = rotate(sin, cos, &link.com);
         *body = BodyState {
             joint,
             com: joint + c,
             com_vel: joint_vel + cross_y(rate, &c),
-            com_acc: Vec2::zeros(),
+            com_acc: joint_acc + cross_y(acc, &c) - c * (rate * rate),
             pitch,
             pitch_rate: rate,
-            pitch_acc: T::zero(),
+            pitch_acc: acc,
         };
-        if ACC {
-            // The parent's rate and acceleration carry the joint; this link's, its COM.
-            let joint_acc = origin_acc + cross_y(acc, &j) - j * (parent_rate * parent_rate);
-            acc += *qdd;
-            body.com_acc = joint_acc + cross_y(acc, &c) - c * (rate * rate);
-            body.pitch_acc = acc;
-            origin_acc = joint_acc;
-        }
         origin = joint;
         origin_vel = joint_vel;
+        origin_acc = joint_acc;
     }
     out
 }

@@ -51,9 +51,7 @@ pub use controller::{
     ConfigError, ControllerConfig, MomentumController, TangentialForce, TickInput, TickOutput,
 };
 pub use cop::{Calibration, CenterOfPressure, CopReading};
-pub use kinematics::{
-    BodyState, ChainState, JointState, forward_kinematics, forward_kinematics_velocities,
-};
+pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};
 pub use model::{Chain, Foot, Link, ModelError, Sole};
 pub use scalar::Real;
 pub use status::Status;
