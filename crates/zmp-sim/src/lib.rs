@@ -9,6 +9,24 @@
 //! produces a [`Sample`] of every measured, commanded and true signal, and [`Event`]s mark
 //! taps, falls and saturations.
 //!
+//! ## Design
+//! - **Multibody joints.** The foot is the free root of one rapier multibody (reduced
+//!   coordinates) and the shank and upper link hang on revolute multibody joints. The joints
+//!   are then exact (no constraint drift or joint compliance to pollute the ZMP to the
+//!   hundredth of a millimetre), joint friction is rapier's per-DoF dry friction
+//!   (`frictionloss`, a stick–slip constraint) plus implicit viscous damping, and the
+//!   momentum of the chain is carried by its generalised velocities. rapier's default damping
+//!   of 0.1 on every DoF, the free root's six included, is zeroed; joint torques enter as
+//!   equal and opposite torques on the two bodies of a joint.
+//! - **Corner forces.** Each corner is a 2 mm ball collider on the foot; its normal force is
+//!   the sum of the normal impulses of its contact manifolds with the ground, divided by the
+//!   full step `dt` (the impulses accumulate over the substeps). At rest the four sum to the
+//!   weight to better than 1e-5.
+//! - **Timing.** One physics step (default 1 ms, 4 solver substeps) per control tick. Each
+//!   tick applies the torques commanded at the end of the tick before, steps, then reads the
+//!   sensors on the new state and computes the next command: one tick of delay, as on a robot.
+//! - **Gravity** is set to −z (REP-103; rapier's default is −y).
+//!
 //! ```no_run
 //! use zmp_sim::{SimConfig, Simulation};
 //! let config = SimConfig { duration: 1.0, ..SimConfig::default() };

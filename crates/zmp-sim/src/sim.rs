@@ -58,6 +58,11 @@ pub struct Sample {
     pub normal_force: f64,
     /// True total normal force.
     pub normal_force_true: f64,
+    /// The controller's estimate of the tangential force `F_T`.
+    pub tangential_force: f64,
+    /// True tangential force `F_T = sum_i m_i x_ddot_i` (Newton, from the body states over
+    /// the tick; the foot included).
+    pub tangential_force_true: f64,
     /// Measured CoP x (0 when unloaded).
     pub cop_x: f64,
     /// Measured CoP y.
@@ -103,7 +108,7 @@ pub struct Sample {
 
 impl Sample {
     /// Column names of [`Sample::values`], for tables, plots and MCAP schemas.
-    pub const COLUMNS: [&'static str; 46] = [
+    pub const COLUMNS: [&'static str; 48] = [
         "time",
         "ankle_angle",
         "ankle_angle_true",
@@ -130,6 +135,8 @@ impl Sample {
         "corner_force_true_3",
         "normal_force",
         "normal_force_true",
+        "tangential_force",
+        "tangential_force_true",
         "cop_x",
         "cop_y",
         "cop_x_true",
@@ -174,6 +181,8 @@ impl Sample {
         v.extend([
             self.normal_force,
             self.normal_force_true,
+            self.tangential_force,
+            self.tangential_force_true,
             self.cop_x,
             self.cop_y,
             self.cop_x_true,
@@ -810,6 +819,15 @@ impl Simulation {
                 })
                 .collect();
             s.zmp_motion_true = self.core.zmp_from_bodies(&bodies).unwrap_or(0.0);
+            s.tangential_force_true = self
+                .model
+                .bodies
+                .iter()
+                .enumerate()
+                .map(|(i, spec)| {
+                    spec.mass * (self.world.body(i).linvel().x - velocities_before[i].0.x) / dt
+                })
+                .sum();
         }
         s.com_x_true = com.x;
         s.com_z_true = com.z;
@@ -846,6 +864,7 @@ impl Simulation {
         s.cop_x = out.cop_x;
         s.cop_y = out.cop_y;
         s.normal_force = out.normal_force;
+        s.tangential_force = out.tangential_force;
         s.status = out.status.bits();
 
         let foot = *self.core.foot();

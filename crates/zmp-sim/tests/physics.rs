@@ -36,6 +36,7 @@ fn at_rest_the_corners_carry_the_weight_at_the_com() {
             s.com_x_true
         );
         assert!(s.cop_y_true.abs() < 5e-4);
+        assert!(s.tangential_force_true.abs() < 0.01 && s.tangential_force.abs() < 0.01);
         assert!(s.corner_force_true.iter().all(|f| *f > 0.5));
     }
 }
@@ -124,6 +125,13 @@ fn an_ankle_torque_beyond_the_quasi_static_limit_tips_the_foot() {
     );
     let last = tipped.samples.last().unwrap();
     assert!(last.fallen);
+    let json = serde_json::to_string(&tipped.events).unwrap();
+    assert!(json.contains(r#""kind":"fall""#), "{json}");
+    assert!(
+        serde_json::to_string(last)
+            .unwrap()
+            .contains("corner_force_true")
+    );
     // Toe corners (2, 3) unloaded: the foot rolls back on its heel.
     assert!(last.corner_force_true[2] < 0.02 && last.corner_force_true[3] < 0.02);
 
