@@ -309,6 +309,34 @@ impl Leg {
         }
     }
 
+    /// A leg from a URDF file (the loader of the simulator, zmp-sim, and its conventions:
+    /// a serial chain of revolute joints about +y from the foot, a `sole` box, `corner_0`..
+    /// `corner_3` sensor links; see `models/leg.urdf`). gravity in m/s² (default 9.81). A
+    /// missing, unreadable or unsupported file raises `zmp.ModelError`.
+    #[staticmethod]
+    #[pyo3(signature = (path, gravity = None))]
+    fn from_urdf(path: std::path::PathBuf, gravity: Option<f64>) -> PyResult<Self> {
+        let model = zmp_sim::RobotModel::load(&path).map_err(|e| errors::model(e.to_string()))?;
+        let g = gravity.unwrap_or(DESKTOP_LEG.gravity);
+        let bad = |e: zmp_sim::SimError| errors::model(format!("{}: {e}", path.display()));
+        let chain = match model.dof() {
+            1 => AnyChain::N1(model.chain::<1>(g).map_err(bad)?),
+            2 => AnyChain::N2(model.chain::<2>(g).map_err(bad)?),
+            3 => AnyChain::N3(model.chain::<3>(g).map_err(bad)?),
+            4 => AnyChain::N4(model.chain::<4>(g).map_err(bad)?),
+            5 => AnyChain::N5(model.chain::<5>(g).map_err(bad)?),
+            6 => AnyChain::N6(model.chain::<6>(g).map_err(bad)?),
+            n => {
+                return Err(errors::model(format!(
+                    "{}: {n} joints; a leg has 1 to {MAX_LINKS}",
+                    path.display()
+                )));
+            }
+        };
+        each_n!(&chain, AnyChain, c => c.validate()).map_err(errors::model_error)?;
+        Ok(Self { chain })
+    }
+
     /// A leg from the dict of `to_dict()`.
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {

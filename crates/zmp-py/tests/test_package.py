@@ -72,3 +72,24 @@ def test_lists_numbers_and_arrays_agree():
     assert a == leg.angular_momentum(tuple(q), tuple(qd))
     assert a == leg.angular_momentum(np.array([q]), np.array([qd]))[0]
     assert leg.ankle_torque(0.01, 0, 10) == leg.ankle_torque(np.float64(0.01), np.array(0.0), 10.0)
+
+
+def test_from_urdf():
+    from conftest import ROOT
+
+    leg = zmp.Leg.from_urdf(ROOT / "models" / "leg.urdf")
+    assert leg == zmp.Leg.desktop()  # the simulator's loader gives zmp-core's DESKTOP_LEG
+    pendulum = zmp.Leg.from_urdf(str(ROOT / "models" / "pendulum.urdf"))
+    assert pendulum.n_joints == 1 and pendulum.total_mass > 0
+
+
+def test_missing_urdf_raises_model_error(tmp_path):
+    import pytest
+
+    missing = tmp_path / "nope.urdf"
+    with pytest.raises(zmp.ModelError, match="nope.urdf"):
+        zmp.Leg.from_urdf(missing)
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("<robot name='x'><link name='a'/></robot")
+    with pytest.raises(zmp.ModelError):
+        zmp.Leg.from_urdf(bad)

@@ -1,6 +1,7 @@
 """Type stubs of the native module zmp._zmp (re-exported by zmp). SI units throughout;
 REP-103 axes (x forward, z up); angles, rates, torques and momenta about +y."""
 
+import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -41,6 +42,10 @@ class Leg:
     @staticmethod
     def desktop() -> Leg:
         """zmp-core's reference desktop leg (paper Fig. 8, models/leg.urdf), 2 joints."""
+    @staticmethod
+    def from_urdf(path: Union[str, "os.PathLike[str]"], gravity: Optional[float] = None) -> Leg:
+        """A leg from a URDF file, by the simulator's loader (models/leg.urdf conventions);
+        a missing or unsupported file raises ModelError."""
     @staticmethod
     def from_dict(d: Dict[str, Any]) -> Leg:
         """A leg from the dict of ``to_dict()``."""
