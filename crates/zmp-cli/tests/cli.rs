@@ -304,3 +304,85 @@ fn sweep_gives_one_row_per_combination() {
         "a bad value is refused before anything runs"
     );
 }
+
+/// A run that ends early still leaves a finished, indexed log: here a fall (an open-loop
+/// ankle torque far above the quasi-static limit tips the foot).
+#[test]
+fn a_fall_ends_the_run_with_an_indexed_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = short_scenario(dir.path(), "");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("fell = false", "fell = true")
+        .replace("duration = 0.3", "duration = 3.0")
+        + "\n[sim.ankle_control]\nmode = \"torque\"\ntorque = { kind = \"constant\", value = 1.5 }\n";
+    std::fs::write(&path, text).unwrap();
+    let o = zmp(
+        &[
+            "run",
+            path.to_str().unwrap(),
+            "-o",
+            "fall.mcap",
+            "--no-plots",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let fall = v["summary"]["fall_time"].as_f64().expect("a fall time");
+    assert!(fall < 2.0, "fell at {fall}");
+    let bytes = std::fs::read(dir.path().join("fall.mcap")).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("indexed");
+    let ticks = summary.stats.unwrap().message_count;
+    assert!(
+        ticks > 0 && ticks < 3000 * 9,
+        "the run stopped early: {ticks} messages"
+    );
+}
+
+/// Ctrl-C (SIGINT) stops the run with exit code 1 and a finished, readable log.
+#[test]
+fn interrupt_leaves_a_finished_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = short_scenario(dir.path(), "");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("duration = 0.3", "duration = 600.0");
+    std::fs::write(&path, text).unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_zmp"))
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "-o",
+            "int.mcap",
+            "--no-plots",
+        ])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let log = dir.path().join("int.mcap");
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&log)
+        .map(|m| m.len() < 100_000)
+        .unwrap_or(true)
+    {
+        assert!(start.elapsed().as_secs() < 120, "the run never got going");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("interrupted"));
+    let bytes = std::fs::read(&log).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("finished and indexed");
+    assert!(summary.stats.unwrap().message_count > 0);
+}
