@@ -1,15 +1,7 @@
 //! `zmp`: run the paper's experiments from TOML scenarios into MCAP logs and plots.
 //!
-//! Exit codes are decided in [`exit`]: 0 success, 1 runtime failure, 2 usage or configuration
+//! Exit codes are decided in [`zmp_cli::exit`]: 0 success, 1 runtime failure, 2 usage or configuration
 //! error, 3 an expectation of the scenario failed.
-
-mod exit;
-mod log;
-mod plots;
-mod run;
-mod scenario;
-mod summary;
-mod sweep;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -19,7 +11,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
 
-use crate::exit::Failure;
+use zmp_cli::exit::Failure;
+use zmp_cli::{exit, log, plots, run, scenario, sweep};
 
 /// Balance control of a legged robot by angular momentum, with the ZMP as the actuating
 /// signal: run the paper's experiments in simulation.

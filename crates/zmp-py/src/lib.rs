@@ -11,6 +11,7 @@
 //!   interpreter released for large batches.
 //! - [`controller::MomentumController`]: eq. 14 with gain `k`, per tick or over arrays.
 //! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
+//! - [`sim::run_scenario`]: a scenario in the rapier simulation, exactly as `zmp run`.
 //!
 //! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
 
@@ -19,6 +20,7 @@ mod controller;
 mod errors;
 mod leg;
 mod rig;
+mod sim;
 
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -57,6 +59,8 @@ fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<rig::FixedFootRig>()?;
     m.add("STATUS_FLAGS", status_flags(py)?)?;
     m.add("DETACH_THRESHOLD", arrays::DETACH_THRESHOLD)?;
+    m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::builtin_scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

@@ -31,6 +31,8 @@ def _stub_names():
             }
         elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
             out[node.target.id] = None
+        elif isinstance(node, ast.FunctionDef):
+            out[node.name] = None
     return out
 
 

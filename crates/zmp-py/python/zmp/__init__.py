@@ -18,6 +18,8 @@ z = -h. SI units throughout.
   trajectory ((T, n) arrays), looped in Rust.
 - ``MomentumController``: eq. 14 per tick (``step``) or over arrays (``run``).
 - ``FixedFootRig``: the analytic leg on a fixed foot, to close the loop without a simulator.
+- ``run_scenario``: a TOML scenario (dict, text, path or built-in name) in the rapier
+  simulation exactly as ``zmp run`` runs it; every signal back as numpy arrays.
 - ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
   ``ModelError``, ``InputError`` (each also a ``ValueError``).
 """
@@ -38,6 +40,8 @@ from ._zmp import (
     StepResult,
     ZmpError,
     __version__,
+    builtin_scenarios,
+    run_scenario,
 )
 
 #: The status flags of a controller tick, as an ``enum.IntFlag`` built from zmp-core's bits:
@@ -66,4 +70,6 @@ __all__ = [
     "StepResult",
     "ZmpError",
     "__version__",
+    "builtin_scenarios",
+    "run_scenario",
 ]

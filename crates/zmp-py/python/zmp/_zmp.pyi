@@ -218,3 +218,20 @@ class FixedFootRig:
         """Ideal sensor readings: q, qd, qdd, tangential, normal (N), zmp (m), corner_forces."""
     def advance(self, tau: ArrayLike, dt: float, substeps: int = 1) -> None:
         """Apply tau (N m) for dt (s) in ``substeps`` RK4 steps."""
+
+
+def run_scenario(
+    scenario: Union[Dict[str, Any], str, "os.PathLike[str]"],
+    seed: Optional[int] = None,
+    mcap: Optional[Union[str, "os.PathLike[str]"]] = None,
+) -> Dict[str, Any]:
+    """Run a scenario (a dict with the TOML structure, a TOML text, a path, or a built-in name)
+    in the rapier simulation exactly as ``zmp run`` does (paper Sections 3-4), the interpreter
+    released. Returns ``{"samples": {column: (T,) array}, "events": [...], "summary": {...},
+    "expectations": [...], "fall_time": float | None, "metadata": {...}}``; SI units. ``mcap``
+    writes the log ``zmp run -o`` writes. Raises ConfigError for a bad scenario."""
+    ...
+
+def builtin_scenarios() -> List[Tuple[str, str]]:
+    """The built-in scenarios as (name, description) pairs, as ``zmp list`` prints them."""
+    ...
