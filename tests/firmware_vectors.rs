@@ -211,19 +211,7 @@ fn render(rows: &[(TickInput<f32, 2>, TickOutput<f32>)]) -> String {
          pub static OUTPUTS: [[u32; 10]; TICKS] = [\n",
     );
     for (_, o) in rows {
-        let vals = [
-            o.ankle_torque,
-            o.momentum,
-            o.delta_prime_law,
-            o.delta_prime,
-            o.zmp_command,
-            o.cop_x,
-            o.cop_y,
-            o.normal_force,
-            o.tangential_force,
-            o.gravity_moment,
-        ];
-        let row: Vec<String> = vals.into_iter().map(bits).collect();
+        let row: Vec<String> = o.values().into_iter().map(bits).collect();
         let _ = writeln!(s, "    [{}],", row.join(", "));
     }
     s.push_str("];\n\n/// Host status bits per tick (`Status::bits`).\npub static STATUS: [u8; TICKS] = [\n");

@@ -178,6 +178,36 @@ pub struct TickOutput<T> {
 }
 
 impl<T: Real> TickOutput<T> {
+    /// The names of the numeric outputs, in the order of [`TickOutput::values`].
+    pub const NAMES: [&'static str; 10] = [
+        "ankle_torque",
+        "momentum",
+        "delta_prime_law",
+        "delta_prime",
+        "zmp_command",
+        "cop_x",
+        "cop_y",
+        "normal_force",
+        "tangential_force",
+        "gravity_moment",
+    ];
+
+    /// Every numeric output, in the order of [`TickOutput::NAMES`] (the status apart).
+    pub fn values(&self) -> [T; 10] {
+        [
+            self.ankle_torque,
+            self.momentum,
+            self.delta_prime_law,
+            self.delta_prime,
+            self.zmp_command,
+            self.cop_x,
+            self.cop_y,
+            self.normal_force,
+            self.tangential_force,
+            self.gravity_moment,
+        ]
+    }
+
     fn safe(status: Status) -> Self {
         let z = T::zero();
         Self {

@@ -53,20 +53,7 @@ fn expected_status(v: &[f64; POSITIONS], min_force: f64) -> (Status, bool) {
 }
 
 fn all_finite<T: Real>(o: &TickOutput<T>) -> bool {
-    [
-        o.ankle_torque,
-        o.momentum,
-        o.delta_prime_law,
-        o.delta_prime,
-        o.zmp_command,
-        o.cop_x,
-        o.cop_y,
-        o.normal_force,
-        o.tangential_force,
-        o.gravity_moment,
-    ]
-    .iter()
-    .all(|x| x.is_finite())
+    o.values().iter().all(|x| x.is_finite())
 }
 
 fn check_one<T: Real>(ctl: &mut MomentumController<T, 2>, v: &[f64; POSITIONS], what: &str) {

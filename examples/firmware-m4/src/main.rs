@@ -44,21 +44,6 @@ fn input(row: &[u32; 9]) -> TickInput<f32, 2> {
     }
 }
 
-fn fields(o: &TickOutput<f32>) -> [f32; 10] {
-    [
-        o.ankle_torque,
-        o.momentum,
-        o.delta_prime_law,
-        o.delta_prime,
-        o.zmp_command,
-        o.cop_x,
-        o.cop_y,
-        o.normal_force,
-        o.tangential_force,
-        o.gravity_moment,
-    ]
-}
-
 /// The unit measured: one tick, kept out of line so its code size can be read off the ELF.
 #[inline(never)]
 fn tick(ctl: &mut MomentumController<f32, 2>, input: &TickInput<f32, 2>) -> TickOutput<f32> {
@@ -169,7 +154,7 @@ fn main() -> ! {
         let want_status = Status::from_bits(*status);
         let out = tick(&mut ctl, &input(row));
         let mut ok = out.status == want_status;
-        for (got, want) in fields(&out).into_iter().zip(want.iter()) {
+        for (got, want) in out.values().into_iter().zip(want.iter()) {
             let want = f32::from_bits(*want);
             ok &= (got - want).abs() <= ABS_TOL + REL_TOL * want.abs();
             if got.to_bits() == want.to_bits() {
@@ -186,7 +171,7 @@ fn main() -> ! {
                     k,
                     out.status,
                     want_status,
-                    fields(&out).map(f32::to_bits),
+                    out.values().map(f32::to_bits),
                     want
                 );
             }
