@@ -142,10 +142,13 @@ pub fn sweep(
     let text = match format {
         Format::Json => serde_json::to_string_pretty(&rows).unwrap_or_default(),
         Format::Csv => {
-            let header: Vec<String> = rows
+            // The swept keys first, in the order given, then the figures.
+            let swept: Vec<String> = sets.iter().map(|(k, _)| k.clone()).collect();
+            let rest: Vec<String> = rows
                 .first()
-                .map(|r| r.keys().cloned().collect())
+                .map(|r| r.keys().filter(|k| !swept.contains(k)).cloned().collect())
                 .unwrap_or_default();
+            let header: Vec<String> = swept.into_iter().chain(rest).collect();
             let mut out = header.join(",") + "\n";
             for r in &rows {
                 let cells: Vec<String> = header
