@@ -269,6 +269,17 @@ impl<T: Real> TangentialEstimate<T> {
     }
 }
 
+/// The state the controller carries from tick to tick: the `F_T` estimate's filter. Read it
+/// with [`MomentumController::filter_state`] and restore it with
+/// [`MomentumController::set_filter_state`] to move a running controller (e.g. pickling it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterState<T> {
+    /// `P_x` of the previous valid tick, kg m/s (`None` right after power-up or a gap).
+    pub previous_momentum: Option<T>,
+    /// The filtered `F_T`, N.
+    pub tangential_force: T,
+}
+
 /// The momentum controller for a chain of `N` links above the foot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MomentumController<T, const N: usize> {
@@ -315,6 +326,27 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         self.inv_dt = T::one() / config.dt;
         self.config = config;
         Ok(())
+    }
+
+    /// The filter state carried between ticks.
+    pub fn filter_state(&self) -> FilterState<T> {
+        FilterState {
+            previous_momentum: self.tangential.previous,
+            tangential_force: self.tangential.value,
+        }
+    }
+
+    /// Restores a state read with [`Self::filter_state`]. A non-finite value resets the
+    /// filter instead, as after power-up.
+    pub fn set_filter_state(&mut self, state: FilterState<T>) {
+        let finite = state.tangential_force.is_finite()
+            && state.previous_momentum.is_none_or(|p| p.is_finite());
+        if finite {
+            self.tangential.previous = state.previous_momentum;
+            self.tangential.value = state.tangential_force;
+        } else {
+            self.reset();
+        }
     }
 
     /// Forgets the filter state, as after power-up.

@@ -48,7 +48,8 @@ mod scalar;
 mod status;
 
 pub use controller::{
-    ConfigError, ControllerConfig, MomentumController, TangentialForce, TickInput, TickOutput,
+    ConfigError, ControllerConfig, FilterState, MomentumController, TangentialForce, TickInput,
+    TickOutput,
 };
 pub use cop::{Calibration, CenterOfPressure, CopReading};
 pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};

@@ -152,6 +152,30 @@ fn invalid_encoders_restart_the_derivative<T: Real>() {
     );
 }
 
+/// A running controller's filter state moves to a fresh controller, which then ticks exactly
+/// as the original; a non-finite state resets the filter instead of poisoning it.
+fn filter_state_moves_between_controllers<T: Real>() {
+    let chain: Chain<T, 2> = leg::<T>();
+    let mut original = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
+    let mut v = nominal();
+    for n in 0..5 {
+        v[2] = 0.2 + 0.1 * n as f64;
+        original.tick(&input::<T>(&v));
+    }
+    let state = original.filter_state();
+    assert!(state.previous_momentum.is_some() && f(state.tangential_force) != 0.0);
+    let mut moved = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
+    moved.set_filter_state(state);
+    v[2] = 0.9;
+    assert_eq!(moved.tick(&input::<T>(&v)), original.tick(&input::<T>(&v)));
+    let mut poisoned = state;
+    poisoned.tangential_force = T::lit(f64::NAN);
+    moved.set_filter_state(poisoned);
+    let mut fresh = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
+    assert_eq!(moved.filter_state(), fresh.filter_state());
+    assert_eq!(moved.tick(&input::<T>(&v)), fresh.tick(&input::<T>(&v)));
+}
+
 fn bad_configuration_is_refused<T: Real>() {
     let chain: Chain<T, 2> = leg::<T>();
     let good = ControllerConfig::for_chain(&chain);
@@ -200,5 +224,6 @@ for_f32_f64!(
     every_single_and_pair_of_bad_values,
     recovers_after_bad_ticks,
     invalid_encoders_restart_the_derivative,
+    filter_state_moves_between_controllers,
     bad_configuration_is_refused,
 );

@@ -227,7 +227,8 @@ impl StepResult {
 ///   cells' f_k = gain_k (raw_k - offset_k).
 ///
 /// A refused configuration raises `zmp.ConfigError` (a refused model `zmp.ModelError`).
-/// Pickling keeps the leg and the configuration; the F_T filter restarts as after `reset()`.
+/// Pickling keeps the leg, the configuration and the F_T filter state: an unpickled
+/// controller ticks on exactly as the original.
 #[pyclass(module = "zmp")]
 pub struct MomentumController {
     ctl: AnyController,
@@ -375,6 +376,24 @@ impl MomentumController {
         Self::build(leg, config)
     }
 
+    /// Unpickling: the controller of `from_config` with the F_T filter state restored
+    /// (`previous`: P_x of the last tick, kg m/s, or None; `value`: the filtered F_T, N).
+    #[staticmethod]
+    fn _from_state(
+        leg: Py<Leg>,
+        config: &Bound<'_, PyDict>,
+        previous: Option<f64>,
+        value: f64,
+    ) -> PyResult<Self> {
+        let mut this = Self::build(leg, config)?;
+        let state = zmp_core::FilterState {
+            previous_momentum: previous,
+            tangential_force: value,
+        };
+        each_n!(&mut this.ctl, AnyController, c => c.set_filter_state(state));
+        Ok(this)
+    }
+
     /// The leg the controller uses.
     #[getter]
     fn leg(&self, py: Python<'_>) -> Py<Leg> {
@@ -498,12 +517,15 @@ impl MomentumController {
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let py = slf.py();
         let this = slf.borrow();
-        let ctor = py.get_type::<Self>().getattr("from_config")?;
+        let ctor = py.get_type::<Self>().getattr("_from_state")?;
+        let state = each_n!(&this.ctl, AnyController, c => c.filter_state());
         let args = PyTuple::new(
             py,
             [
                 this.leg.clone_ref(py).into_any().into_bound(py),
                 this.config(py)?.into_any(),
+                state.previous_momentum.into_pyobject(py)?.into_any(),
+                state.tangential_force.into_pyobject(py)?.into_any(),
             ],
         )?;
         Ok((ctor, args))

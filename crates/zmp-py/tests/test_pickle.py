@@ -17,16 +17,21 @@ def test_leg():
         assert back == leg and back.to_dict() == leg.to_dict()
 
 
-def test_controller_keeps_config():
-    ctl = zmp.MomentumController(zmp.Leg.desktop(), gain=3.0, tangential_force="zero")
+def test_controller_keeps_config_and_filter_state():
+    ctl = zmp.MomentumController(zmp.Leg.desktop(), gain=3.0)
+    q, qd, f = np.zeros((20, 2)) + 0.05, np.ones((20, 2)) * 0.1, np.ones((20, 4)) * 2.5
+    qd[:, 0] = np.linspace(0.0, 0.5, 20)  # a changing momentum: the F_T filter holds state
+    ctl.run(q, qd, f, 0.001)
     back = pickle.loads(pickle.dumps(ctl))
     assert back.config == ctl.config and back.leg == ctl.leg
-    # The filter restarts: a pickled controller behaves as the original after reset().
-    q, qd, f = np.zeros((20, 2)) + 0.05, np.ones((20, 2)) * 0.1, np.ones((20, 4)) * 2.5
-    ctl.reset()
+    # Mid-run, the unpickled controller ticks on exactly as the original ...
     a, b = ctl.run(q, qd, f, 0.001), back.run(q, qd, f, 0.001)
     for k in a:
         np.testing.assert_array_equal(a[k], b[k])
+    assert np.any(a["tangential_force"] != 0.0)
+    # ... which a fresh controller would not.
+    fresh = zmp.MomentumController(zmp.Leg.desktop(), gain=3.0).run(q, qd, f, 0.001)
+    assert not np.array_equal(fresh["tangential_force"], a["tangential_force"])
 
 
 def test_step_result():
