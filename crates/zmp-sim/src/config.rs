@@ -226,7 +226,9 @@ impl Default for FsrConfig {
 pub struct EncoderConfig {
     /// Exact angle and rate. Default false.
     pub ideal: bool,
-    /// Counts per joint revolution. Default 16384.
+    /// Counts per joint revolution. Default 204800: a 4096-count motor encoder behind the
+    /// default 50:1 gear. (A 14-bit joint encoder, 16384, makes the differenced rates, and so
+    /// the `K` estimate, noisy enough to move the ZMP by ~9 mm RMS on the leg.)
     pub counts_per_rev: u32,
     /// Cut-off of the first-order low-pass on the differenced velocity, Hz. Default 100.
     pub velocity_cutoff: f64,
@@ -236,7 +238,7 @@ impl Default for EncoderConfig {
     fn default() -> Self {
         Self {
             ideal: false,
-            counts_per_rev: 16384,
+            counts_per_rev: 204_800,
             velocity_cutoff: 100.0,
         }
     }
