@@ -161,7 +161,9 @@ mod tests {
 
     #[test]
     fn sin_cos_f32_matches_f64() {
+        // The figures print with `cargo test -p zmp-core sin_cos -- --nocapture`.
         let (abs, ulp) = max_error(core::f64::consts::PI, 2_000_000);
+        std::println!("|x| <= pi: max abs error {abs:.3e}, {ulp:.2} ulp");
         assert!(abs <= 1e-7 && ulp <= 2.0, "|x| <= pi: {abs:e}, {ulp} ulp");
         let (abs, _) = max_error(4.0 * core::f64::consts::PI, 2_000_000);
         assert!(abs <= 1e-7, "|x| <= 4 pi: max abs error {abs:e}");
@@ -215,14 +217,5 @@ mod tests {
         assert!(s.is_nan() && c.is_nan());
         assert_eq!(sin_cos_f32(0.0), (0.0, 1.0));
         assert_eq!(Real::sin_cos_rad(0.5_f32), sin_cos_f32(0.5));
-    }
-
-    #[test]
-    fn measured_error_report() {
-        // Printed with `cargo test -p zmp-core sin_cos -- --nocapture`.
-        for range in [core::f64::consts::PI, 4.0 * core::f64::consts::PI, 8192.0] {
-            let (abs, ulp) = max_error(range, 1_000_000);
-            std::println!("|x| <= {range}: max abs error {abs:.3e}, {ulp:.2} ulp");
-        }
     }
 }
