@@ -66,11 +66,27 @@ def test_same_run_as_the_cli(scenario_file, tmp_path):
 
 
 def test_dict_text_and_path_give_the_same_samples(scenario_file):
-    import tomllib  # noqa: PLC0415 (Python >= 3.11 only; the suite runs on 3.11)
-
+    as_dict = {
+        "scenario": {"name": "py-short", "description": "a short leg run for the Python tests"},
+        "expect": {"fell": False},
+        "sim": {
+            "model": str(ROOT / "models" / "leg.urdf"),
+            "duration": 0.25,
+            "seed": 11,
+            "knee_servo": {
+                "kp": 8.0,
+                "kd": 0.3,
+                "reference": {"kind": "sine", "amplitude": 0.2, "frequency": 1.0},
+            },
+            "disturbances": [
+                {"kind": "pulse", "point": "A", "time": 0.1, "duration": 0.02,
+                 "force": [0.5, 0.0, 0.0]},
+            ],
+        },
+    }
     by_path = zmp.run_scenario(scenario_file)
     by_text = zmp.run_scenario(SCENARIO)
-    by_dict = zmp.run_scenario(tomllib.loads(SCENARIO))
+    by_dict = zmp.run_scenario(as_dict)
     for other in (by_text, by_dict):
         assert other["samples"].keys() == by_path["samples"].keys()
         for k, v in by_path["samples"].items():
