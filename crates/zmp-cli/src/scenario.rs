@@ -162,24 +162,12 @@ impl Loaded {
     /// where it can be found, its line.
     pub fn simulation(&self) -> Result<zmp_sim::Simulation, Failure> {
         zmp_sim::Simulation::with_base_dir(self.scenario.sim.clone(), &self.base_dir).map_err(|e| {
-            let msg = e.to_string();
-            let line = key_in_message(&msg)
-                .and_then(|k| line_of_key(&self.text, k))
-                .map(|l| format!(":{l}"))
-                .unwrap_or_default();
-            Failure::Config(format!("{}{line}: {msg}", self.source))
+            let line = match &e {
+                zmp_sim::SimError::Config { field, .. } => line_of_key(&self.text, field),
+                _ => None,
+            };
+            let at = line.map(|l| format!(":{l}")).unwrap_or_default();
+            Failure::Config(format!("{}{at}: {e}", self.source))
         })
     }
-}
-
-/// The dotted key a zmp-sim configuration error names, if any (`` `key` `` or `key:` first).
-fn key_in_message(msg: &str) -> Option<&str> {
-    if let Some(start) = msg.find('`') {
-        let rest = &msg[start + 1..];
-        return rest.find('`').map(|end| &rest[..end]);
-    }
-    msg.split(':')
-        .next()
-        .map(str::trim)
-        .filter(|k| !k.contains(' '))
 }
