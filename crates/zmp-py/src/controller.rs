@@ -99,18 +99,8 @@ impl From<TickOutput<f64>> for StepResult {
     }
 }
 
-const FIELDS: [&str; 10] = [
-    "ankle_torque",
-    "momentum",
-    "delta_prime_law",
-    "delta_prime",
-    "zmp_command",
-    "cop_x",
-    "cop_y",
-    "normal_force",
-    "tangential_force",
-    "gravity_moment",
-];
+/// The numeric outputs' names, zmp-core's order.
+const FIELDS: [&str; 10] = TickOutput::<f64>::NAMES;
 
 impl StepResult {
     fn values(&self) -> [f64; 10] {
@@ -492,7 +482,7 @@ impl MomentumController {
                 .enumerate()
             {
                 let o = each_n!(&mut ctl, AnyController, c => tick(c, &q, &qd, &f, k.scalar(i), i));
-                chunk.copy_from_slice(&StepResult::from(o).values());
+                chunk.copy_from_slice(&o.values());
                 *s = o.status.bits();
             }
             (ctl, values, status)
