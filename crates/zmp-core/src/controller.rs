@@ -134,8 +134,7 @@ impl core::fmt::Display for ConfigError {
     }
 }
 
-#[cfg(feature = "std")]
-impl std::error::Error for ConfigError {}
+impl core::error::Error for ConfigError {}
 
 /// The sensor readings and the reference of one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -128,6 +128,12 @@ pub enum ModelError {
     FirstJointNotAtAnkle,
     /// Gravity is not positive.
     NonPositiveGravity,
+    /// A run-time chain ([`crate::any::AnyChain`]) needs 1 to [`crate::any::MAX_LINKS`]
+    /// links above the foot.
+    LinkCount {
+        /// The number of links given.
+        links: usize,
+    },
 }
 
 impl core::fmt::Display for ModelError {
@@ -148,12 +154,16 @@ impl core::fmt::Display for ModelError {
                 f.write_str("the first link's joint must be at the ankle, (0, 0)")
             }
             Self::NonPositiveGravity => f.write_str("gravity must be > 0"),
+            Self::LinkCount { links } => write!(
+                f,
+                "a chain has 1 to {} links above the foot, not {links}",
+                crate::any::MAX_LINKS
+            ),
         }
     }
 }
 
-#[cfg(feature = "std")]
-impl std::error::Error for ModelError {}
+impl core::error::Error for ModelError {}
 
 impl<T: Real, const N: usize> Chain<T, N> {
     /// Checks that every parameter is physical; the controller refuses a model that is not.
