@@ -167,8 +167,8 @@ impl<T: Real> AnyChain<T> {
                     links.get(i).copied().unwrap_or(Link {
                         mass: T::lit(f64::NAN),
                         inertia: T::lit(f64::NAN),
-                        com: crate::Vec2::zeros(),
-                        joint: crate::Vec2::zeros(),
+                        com: crate::Sagittal::zeros(),
+                        joint: crate::Sagittal::zeros(),
                     })
                 }),
             }

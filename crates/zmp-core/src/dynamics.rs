@@ -30,7 +30,7 @@ fn torques_with_gravity<T: Real, const N: usize>(
             |acc, (link, body)| {
                 let r = body.com - o;
                 acc + link.inertia * body.pitch_acc
-                    + link.mass * (r.y * body.com_acc.x - r.x * (body.com_acc.y + gravity))
+                    + link.mass * (r.z * body.com_acc.x - r.x * (body.com_acc.z + gravity))
             },
         );
     }
@@ -101,7 +101,7 @@ pub fn mechanical_energy<T: Real, const N: usize>(
         .fold(T::zero(), |acc, (link, body)| {
             acc + half * link.mass * body.com_vel.norm_squared()
                 + half * link.inertia * body.pitch_rate * body.pitch_rate
-                + link.mass * chain.gravity * body.com.y
+                + link.mass * chain.gravity * body.com.z
         })
 }
 

@@ -15,7 +15,7 @@
 //!
 //! which is `omega × r` and `alpha × r - omega² r` for `omega` along +y.
 
-use crate::{Chain, Real, Vec2};
+use crate::{Chain, Real, Sagittal};
 
 /// Joint coordinates of the `N` joints above the foot (joint 0 = ankle): angles in rad,
 /// rates in rad/s, accelerations in rad/s², each about +y (child relative to parent).
@@ -59,13 +59,13 @@ impl<T: Real, const N: usize> JointState<T, N> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyState<T> {
     /// Position of the link's joint `(x, z)`, m.
-    pub joint: Vec2<T>,
+    pub joint: Sagittal<T>,
     /// Position of the centre of mass `(x_i, z_i)`, m.
-    pub com: Vec2<T>,
+    pub com: Sagittal<T>,
     /// Velocity of the centre of mass, m/s.
-    pub com_vel: Vec2<T>,
+    pub com_vel: Sagittal<T>,
     /// Acceleration of the centre of mass, m/s².
-    pub com_acc: Vec2<T>,
+    pub com_acc: Sagittal<T>,
     /// Absolute pitch `theta_i`, rad.
     pub pitch: T,
     /// Absolute pitch rate `omega_i`, rad/s.
@@ -75,12 +75,12 @@ pub struct BodyState<T> {
 }
 
 impl<T: Real> BodyState<T> {
-    fn still(joint: Vec2<T>) -> Self {
+    fn still(joint: Sagittal<T>) -> Self {
         Self {
             joint,
             com: joint,
-            com_vel: Vec2::zeros(),
-            com_acc: Vec2::zeros(),
+            com_vel: Sagittal::zeros(),
+            com_acc: Sagittal::zeros(),
             pitch: T::zero(),
             pitch_rate: T::zero(),
             pitch_acc: T::zero(),
@@ -95,18 +95,6 @@ pub struct ChainState<T, const N: usize> {
     pub links: [BodyState<T>; N],
 }
 
-/// `R(theta) r` for `(sin theta, cos theta)`.
-#[inline]
-pub(crate) fn rotate<T: Real>(sin: T, cos: T, r: &Vec2<T>) -> Vec2<T> {
-    Vec2::new(cos * r.x + sin * r.y, cos * r.y - sin * r.x)
-}
-
-/// `omega × v` for `omega` about +y: `omega (v_z, -v_x)`.
-#[inline]
-pub(crate) fn cross_y<T: Real>(omega: T, v: &Vec2<T>) -> Vec2<T> {
-    Vec2::new(v.y * omega, -v.x * omega)
-}
-
 /// Forward kinematics: each link's COM position, velocity and acceleration, absolute pitch,
 /// pitch rate and pitch acceleration, from the joint state, with the foot flat and still.
 ///
@@ -117,32 +105,32 @@ pub fn forward_kinematics<T: Real, const N: usize>(
     joints: &JointState<T, N>,
 ) -> ChainState<T, N> {
     let mut out = ChainState {
-        links: [BodyState::still(Vec2::zeros()); N],
+        links: [BodyState::still(Sagittal::zeros()); N],
     };
     // The parent's frame: pose, joint origin, origin velocity and acceleration.
     let (mut sin, mut cos) = (T::zero(), T::one());
     let (mut pitch, mut rate, mut acc) = (T::zero(), T::zero(), T::zero());
-    let mut origin = Vec2::zeros();
-    let mut origin_vel = Vec2::zeros();
-    let mut origin_acc = Vec2::zeros();
+    let mut origin = Sagittal::zeros();
+    let mut origin_vel = Sagittal::zeros();
+    let mut origin_acc = Sagittal::zeros();
     let links = chain.links.iter().zip(out.links.iter_mut());
     let coords = joints.q.iter().zip(joints.qd.iter()).zip(joints.qdd.iter());
     for ((link, body), ((q, qd), qdd)) in links.zip(coords) {
         // Joint position in the parent frame, carried by the parent's motion.
-        let j = rotate(sin, cos, &link.joint);
+        let j = link.joint.rotated(sin, cos);
         let joint = origin + j;
-        let joint_vel = origin_vel + cross_y(rate, &j);
-        let joint_acc = origin_acc + cross_y(acc, &j) - j * (rate * rate);
+        let joint_vel = origin_vel + j.turned_by(rate);
+        let joint_acc = origin_acc + j.turned_by(acc) - j * (rate * rate);
         pitch += *q;
         rate += *qd;
         acc += *qdd;
         (sin, cos) = pitch.sin_cos_rad();
-        let c = rotate(sin, cos, &link.com);
+        let c = link.com.rotated(sin, cos);
         *body = BodyState {
             joint,
             com: joint + c,
-            com_vel: joint_vel + cross_y(rate, &c),
-            com_acc: joint_acc + cross_y(acc, &c) - c * (rate * rate),
+            com_vel: joint_vel + c.turned_by(rate),
+            com_acc: joint_acc + c.turned_by(acc) - c * (rate * rate),
             pitch,
             pitch_rate: rate,
             pitch_acc: acc,

@@ -17,6 +17,8 @@
 //! planar chain is the ankle joint; the sole is at `z = -h`; `Psi = (0, -phi1)`. SI units.
 //!
 //! ## Map
+//! - [`sagittal`]: [`Sagittal`] `{ x, z }` for the sagittal plane, [`SolePoint`] `(x, y)` for
+//!   the sole plane.
 //! - [`model`]: the chain (foot, links, sole, corner sensors), constructible in `const` code.
 //! - [`kinematics`]: forward kinematics with the foot flat and still.
 //! - [`momentum`]: total mass, centre of mass, linear momentum, angular momentum (eq. 8).
@@ -47,6 +49,7 @@ pub mod model;
 pub mod momentum;
 pub mod reaction;
 pub mod reference;
+pub mod sagittal;
 mod scalar;
 mod status;
 
@@ -57,8 +60,6 @@ pub use controller::{
 pub use cop::{Calibration, CenterOfPressure, CopReading};
 pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};
 pub use model::{Chain, Foot, Link, ModelError, Sole};
+pub use sagittal::{Sagittal, SolePoint};
 pub use scalar::Real;
 pub use status::Status;
-
-/// A planar vector `(x, z)` in the sagittal plane, or `(x, y)` on the sole plane where said.
-pub type Vec2<T> = nalgebra::Vector2<T>;

@@ -4,28 +4,34 @@
 //! `static` item with no allocation:
 //!
 //! ```
-//! use zmp_core::{Chain, Foot, Link, Sole, Vec2};
+//! use zmp_core::{Chain, Foot, Link, Sagittal, Sole, SolePoint};
 //! static LEG: Chain<f32, 2> = Chain {
 //!     gravity: 9.81,
 //!     foot: Foot {
 //!         mass: 0.2,
-//!         com: Vec2::new(0.02, -0.025),
+//!         com: Sagittal::new(0.02, -0.025),
 //!         ankle_height: 0.03,
 //!         sole: Sole { heel: -0.04, toe: 0.08, right: -0.03, left: 0.03 },
 //!         corners: [
-//!             Vec2::new(-0.035, 0.025), Vec2::new(-0.035, -0.025),
-//!             Vec2::new(0.075, 0.025), Vec2::new(0.075, -0.025),
+//!             SolePoint::new(-0.035, 0.025), SolePoint::new(-0.035, -0.025),
+//!             SolePoint::new(0.075, 0.025), SolePoint::new(0.075, -0.025),
 //!         ],
 //!     },
 //!     links: [
-//!         Link { mass: 0.3, inertia: 1.0e-3, com: Vec2::new(0.0, 0.08), joint: Vec2::new(0.0, 0.0) },
-//!         Link { mass: 0.5, inertia: 2.0e-3, com: Vec2::new(0.0, 0.09), joint: Vec2::new(0.0, 0.16) },
+//!         Link {
+//!             mass: 0.3, inertia: 1.0e-3,
+//!             com: Sagittal::new(0.0, 0.08), joint: Sagittal::new(0.0, 0.0),
+//!         },
+//!         Link {
+//!             mass: 0.5, inertia: 2.0e-3,
+//!             com: Sagittal::new(0.0, 0.09), joint: Sagittal::new(0.0, 0.16),
+//!         },
 //!     ],
 //! };
 //! assert!(LEG.validate().is_ok());
 //! ```
 
-use crate::{Real, Vec2};
+use crate::{Real, Sagittal, SolePoint};
 
 /// The sole rectangle in the foot frame (origin at the ankle, x forward, y left), in m.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,15 +69,15 @@ impl<T: Real> Sole<T> {
 pub struct Foot<T> {
     /// Mass of the foot, kg (its weight enters the ankle torque, eq. 6).
     pub mass: T,
-    /// Centre of mass `(x, z)` relative to the ankle, m.
-    pub com: Vec2<T>,
+    /// Centre of mass `(x_0, z_0)` relative to the ankle, m (sagittal plane).
+    pub com: Sagittal<T>,
     /// Height `h` of the ankle axis above the sole, m (the sole is at `z = -h`).
     pub ankle_height: T,
     /// The sole rectangle, the support region of the ZMP.
     pub sole: Sole<T>,
     /// Positions `(x, y)` of the four corner force sensors on the sole plane, m, relative to
     /// the point below the ankle. The order is the order of the force readings.
-    pub corners: [Vec2<T>; 4],
+    pub corners: [SolePoint<T>; 4],
 }
 
 /// A rigid link above the foot, attached to its parent by a revolute joint about +y.
@@ -83,10 +89,10 @@ pub struct Link<T> {
     pub inertia: T,
     /// Centre of mass `(x, z)` in the link frame (origin at this link's joint, axes rotated
     /// by the link's absolute pitch), m.
-    pub com: Vec2<T>,
+    pub com: Sagittal<T>,
     /// Position `(x, z)` of this link's joint in the parent link's frame, m. The first link's
     /// parent is the foot, whose frame origin *is* the ankle joint, so it must be `(0, 0)`.
-    pub joint: Vec2<T>,
+    pub joint: Sagittal<T>,
 }
 
 /// A planar chain: the foot and `N` links above it (joint `i` connects link `i - 1`, or the
@@ -174,7 +180,7 @@ impl<T: Real, const N: usize> Chain<T, N> {
             self.gravity,
             foot.mass,
             foot.com.x,
-            foot.com.y,
+            foot.com.z,
             foot.ankle_height,
             sole.heel,
             sole.toe,
@@ -186,7 +192,7 @@ impl<T: Real, const N: usize> Chain<T, N> {
         .chain(
             self.links
                 .iter()
-                .flat_map(|l| [l.mass, l.inertia, l.com.x, l.com.y, l.joint.x, l.joint.y]),
+                .flat_map(|l| [l.mass, l.inertia, l.com.x, l.com.z, l.joint.x, l.joint.z]),
         )
         .all(|v| v.is_finite());
         if !finite {
@@ -207,7 +213,7 @@ impl<T: Real, const N: usize> Chain<T, N> {
             }
         }
         if let Some(first) = self.links.first() {
-            if first.joint.x != T::zero() || first.joint.y != T::zero() {
+            if first.joint.x != T::zero() || first.joint.z != T::zero() {
                 return Err(ModelError::FirstJointNotAtAnkle);
             }
         }
@@ -217,7 +223,7 @@ impl<T: Real, const N: usize> Chain<T, N> {
         if sole.heel >= sole.toe || sole.right >= sole.left {
             return Err(ModelError::EmptySole);
         }
-        let inside = |c: &Vec2<T>| {
+        let inside = |c: &SolePoint<T>| {
             c.x >= sole.heel && c.x <= sole.toe && c.y >= sole.right && c.y <= sole.left
         };
         if !foot.corners.iter().all(inside) {
@@ -247,7 +253,8 @@ impl<T: Real, const N: usize> Chain<T, N> {
     /// Converts every parameter to another scalar type (e.g. an `f64` model to `f32`).
     pub fn cast<U: Real>(&self) -> Chain<U, N> {
         let c = |x: T| U::lit(nalgebra::try_convert::<T, f64>(x).unwrap_or(f64::NAN));
-        let v = |p: Vec2<T>| Vec2::new(c(p.x), c(p.y));
+        let v = |p: Sagittal<T>| Sagittal::new(c(p.x), c(p.z));
+        let corner = |p: SolePoint<T>| SolePoint::new(c(p.x), c(p.y));
         let s = &self.foot.sole;
         Chain {
             gravity: c(self.gravity),
@@ -261,7 +268,7 @@ impl<T: Real, const N: usize> Chain<T, N> {
                     right: c(s.right),
                     left: c(s.left),
                 },
-                corners: self.foot.corners.map(v),
+                corners: self.foot.corners.map(corner),
             },
             links: self.links.map(|l| Link {
                 mass: c(l.mass),

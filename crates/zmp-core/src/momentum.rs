@@ -1,12 +1,12 @@
 //! Mass properties and momenta of the whole chain, foot included.
 
-use crate::{Chain, ChainState, Real, Vec2};
+use crate::{Chain, ChainState, Real, Sagittal};
 
 /// Centre of mass `(x, z)` of foot and links in the ankle frame, m.
 pub fn center_of_mass<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
-) -> Vec2<T> {
+) -> Sagittal<T> {
     let first = chain.foot.com * chain.foot.mass;
     let moment = chain
         .links
@@ -20,25 +20,26 @@ pub fn center_of_mass<T: Real, const N: usize>(
 pub fn com_velocity<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
-) -> Vec2<T> {
+) -> Sagittal<T> {
     linear_momentum(chain, state) / chain.total_mass()
 }
 
-/// Linear momentum `sum_i m_i (x_dot_i, z_dot_i)`, kg m/s (the foot is still).
+/// Linear momentum `(P_x, P_z) = sum_i m_i (x_dot_i, z_dot_i)`, kg m/s (the foot is still);
+/// `dP/dt` is the ground reaction `(F_T, F_N - M g)`.
 pub fn linear_momentum<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
-) -> Vec2<T> {
+) -> Sagittal<T> {
     chain
         .links
         .iter()
         .zip(state.links.iter())
-        .fold(Vec2::zeros(), |acc, (link, body)| {
+        .fold(Sagittal::zeros(), |acc, (link, body)| {
             acc + body.com_vel * link.mass
         })
 }
 
-/// Angular momentum about the +y axis through the point `(px, pz)`, N m s:
+/// Angular momentum about the +y axis through the sagittal point `point = (px, pz)`, N m s:
 ///
 /// `K = sum_i [ I_i omega_i + m_i ((z_i - pz) x_dot_i - (x_i - px) z_dot_i) ]`.
 ///
@@ -47,7 +48,7 @@ pub fn linear_momentum<T: Real, const N: usize>(
 pub fn angular_momentum_about<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
-    point: Vec2<T>,
+    point: Sagittal<T>,
 ) -> T {
     chain
         .links
@@ -55,8 +56,7 @@ pub fn angular_momentum_about<T: Real, const N: usize>(
         .zip(state.links.iter())
         .fold(T::zero(), |acc, (link, body)| {
             let r = body.com - point;
-            acc + link.inertia * body.pitch_rate
-                + link.mass * (r.y * body.com_vel.x - r.x * body.com_vel.y)
+            acc + link.inertia * body.pitch_rate + link.mass * r.cross(body.com_vel)
         })
 }
 
@@ -67,7 +67,7 @@ pub fn angular_momentum_psi<T: Real, const N: usize>(
     state: &ChainState<T, N>,
     phi1: T,
 ) -> T {
-    angular_momentum_about(chain, state, Vec2::new(T::zero(), -phi1))
+    angular_momentum_about(chain, state, Sagittal::new(T::zero(), -phi1))
 }
 
 /// Gravity's moment about any point on the z axis, `g sum_i m_i x_i` (foot included), N m:

@@ -10,7 +10,7 @@
 //!             = gravity moment + reaction moment about Omega
 //! ```
 
-use crate::{Chain, ChainState, Real, Vec2, momentum::gravity_moment};
+use crate::{Chain, ChainState, Real, Sagittal, momentum::gravity_moment};
 
 /// The ground reaction on the sole: `F_T` along x and `F_N` along z, N.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,7 +32,7 @@ pub fn ground_reaction<T: Real, const N: usize>(
         |(t, n), (link, body)| {
             (
                 t + link.mass * body.com_acc.x,
-                n + link.mass * (body.com_acc.y + g),
+                n + link.mass * (body.com_acc.z + g),
             )
         },
     );
@@ -44,7 +44,7 @@ pub fn ground_reaction<T: Real, const N: usize>(
 pub fn inertial_moment_about<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
-    omega_point: Vec2<T>,
+    omega_point: Sagittal<T>,
 ) -> T {
     chain
         .links
@@ -52,8 +52,7 @@ pub fn inertial_moment_about<T: Real, const N: usize>(
         .zip(state.links.iter())
         .fold(T::zero(), |acc, (link, body)| {
             let r = body.com - omega_point;
-            acc + link.inertia * body.pitch_acc
-                + link.mass * (r.y * body.com_acc.x - r.x * body.com_acc.y)
+            acc + link.inertia * body.pitch_acc + link.mass * r.cross(body.com_acc)
         })
 }
 
@@ -63,7 +62,7 @@ pub fn inertial_moment_about<T: Real, const N: usize>(
 pub fn reaction_moment_about<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
-    omega_point: Vec2<T>,
+    omega_point: Sagittal<T>,
 ) -> T {
     let g = chain.gravity;
     let gravity = chain.links.iter().zip(state.links.iter()).fold(
@@ -76,7 +75,7 @@ pub fn reaction_moment_about<T: Real, const N: usize>(
 /// The moment about the ankle joint, paper eq. (2): the ground reaction's moment about the
 /// origin, N m (`M_A = reaction_moment_about(0, 0)`).
 pub fn ankle_moment<T: Real, const N: usize>(chain: &Chain<T, N>, state: &ChainState<T, N>) -> T {
-    reaction_moment_about(chain, state, Vec2::zeros())
+    reaction_moment_about(chain, state, Sagittal::zeros())
 }
 
 /// ZMP from body motion, paper eqs. (3)–(4), m along x:
@@ -94,7 +93,7 @@ pub fn zmp_from_motion<T: Real, const N: usize>(
         return None;
     }
     // Moment about the point below the ankle on the ground, (0, -h): M(0) = -p F_N there.
-    let m = reaction_moment_about(chain, state, Vec2::new(T::zero(), -h));
+    let m = reaction_moment_about(chain, state, Sagittal::new(T::zero(), -h));
     Some(-m / reaction.normal)
 }
 

@@ -2,7 +2,7 @@
 //! benches and firmware that have no URDF loader. The simulator's loader test asserts that
 //! the URDF gives exactly this chain, so the two cannot drift apart.
 
-use crate::{Chain, Foot, Link, Sole, Vec2};
+use crate::{Chain, Foot, Link, Sagittal, Sole, SolePoint};
 
 /// The paper's experimental leg (Fig. 8) at desktop size: a 0.25 kg foot with a 160 × 80 mm
 /// sole and the ankle 40 mm above it, a 0.35 kg shank of 160 mm on the ankle, and a 0.45 kg
@@ -11,7 +11,7 @@ pub const DESKTOP_LEG: Chain<f64, 2> = Chain {
     gravity: 9.81,
     foot: Foot {
         mass: 0.25,
-        com: Vec2::new(0.03, -0.03),
+        com: Sagittal::new(0.03, -0.03),
         ankle_height: 0.04,
         sole: Sole {
             heel: -0.05,
@@ -20,24 +20,24 @@ pub const DESKTOP_LEG: Chain<f64, 2> = Chain {
             left: 0.04,
         },
         corners: [
-            Vec2::new(-0.045, 0.035),
-            Vec2::new(-0.045, -0.035),
-            Vec2::new(0.105, 0.035),
-            Vec2::new(0.105, -0.035),
+            SolePoint::new(-0.045, 0.035),
+            SolePoint::new(-0.045, -0.035),
+            SolePoint::new(0.105, 0.035),
+            SolePoint::new(0.105, -0.035),
         ],
     },
     links: [
         Link {
             mass: 0.35,
             inertia: 7.5e-4,
-            com: Vec2::new(0.0, 0.08),
-            joint: Vec2::new(0.0, 0.0),
+            com: Sagittal::new(0.0, 0.08),
+            joint: Sagittal::new(0.0, 0.0),
         },
         Link {
             mass: 0.45,
             inertia: 1.2e-3,
-            com: Vec2::new(0.0, 0.10),
-            joint: Vec2::new(0.0, 0.16),
+            com: Sagittal::new(0.0, 0.10),
+            joint: Sagittal::new(0.0, 0.16),
         },
     ],
 };

@@ -5,7 +5,7 @@ mod common;
 use common::{Trajectory, assert_close, f, leg, tol};
 use zmp_core::{
     Chain, ControllerConfig, CopReading, Foot, JointState, Link, MomentumController, Real,
-    TickInput, Vec2, ankle, cop, dynamics, forward_kinematics, momentum, reaction,
+    Sagittal, TickInput, ankle, cop, dynamics, forward_kinematics, momentum, reaction,
 };
 
 /// At rest, the ZMP from motion (eq. 4), the centre of pressure of the statically loaded
@@ -101,8 +101,8 @@ fn single_link_momentum_is_point_inertia_times_rate<T: Real>() {
         links: [Link {
             mass: T::lit(m),
             inertia: T::lit(i),
-            com: Vec2::new(T::zero(), T::lit(d)),
-            joint: Vec2::zeros(),
+            com: Sagittal::new(T::zero(), T::lit(d)),
+            joint: Sagittal::zeros(),
         }],
     };
     for (pitch, rate) in [(0.0, 1.0), (0.4, -2.5), (-1.2, 0.3), (3.0, 7.0)] {
@@ -129,13 +129,13 @@ fn point_shift_identity<T: Real>() {
     for seed in 0..20 {
         let joints = Trajectory::<2>::from_seed(seed).at::<T>(0.37 * seed as f64);
         let state = forward_kinematics(&chain, &joints);
-        let a = Vec2::new(T::lit(0.013 * seed as f64), T::lit(-0.04));
-        let b = Vec2::new(T::lit(-0.2), T::lit(0.05 * seed as f64));
+        let a = Sagittal::new(T::lit(0.013 * seed as f64), T::lit(-0.04));
+        let b = Sagittal::new(T::lit(-0.2), T::lit(0.05 * seed as f64));
         let p = momentum::linear_momentum(&chain, &state);
         let d = a - b;
         let ka = momentum::angular_momentum_about(&chain, &state, a);
         let kb = momentum::angular_momentum_about(&chain, &state, b);
-        let shifted = ka + d.y * p.x - d.x * p.y;
+        let shifted = ka + d.z * p.x - d.x * p.z;
         assert_close(f(kb), f(shifted), tol::<T>() * 10.0, 1e-2, "point shift");
     }
 }
@@ -167,7 +167,7 @@ fn ankle_torque_matches_inverse_dynamics<T: Real>() {
             "ZMP of the ankle torque",
         );
         let h = chain.foot.ankle_height;
-        let at_zmp = reaction::reaction_moment_about(&chain, &state, Vec2::new(p, -h));
+        let at_zmp = reaction::reaction_moment_about(&chain, &state, Sagittal::new(p, -h));
         assert_close(
             f(at_zmp),
             0.0,

@@ -1,6 +1,6 @@
 //! The fixed-foot dynamics against conservation of energy and a closed-form pendulum.
 
-use zmp_core::{Chain, JointState, Link, Vec2, dynamics, reference::DESKTOP_LEG};
+use zmp_core::{Chain, JointState, Link, Sagittal, dynamics, reference::DESKTOP_LEG};
 
 /// With no torques the chain falls, and its mechanical energy is conserved by the dynamics
 /// (RK4 at 0.1 ms keeps it to 1e-9 relative over 0.3 s of a fast fall).
@@ -47,8 +47,8 @@ fn hanging_link_has_the_pendulum_period() {
         links: [Link {
             mass: m,
             inertia: i,
-            com: Vec2::new(0.0, -d),
-            joint: Vec2::zeros(),
+            com: Sagittal::new(0.0, -d),
+            joint: Sagittal::zeros(),
         }],
     };
     let period = 2.0 * std::f64::consts::PI * ((i + m * d * d) / (m * 9.81 * d)).sqrt();

@@ -24,15 +24,15 @@ fn kinematic_derivatives_match_finite_differences() {
         for (i, body) in now.links.iter().enumerate() {
             let fd = |g: &dyn Fn(f64) -> f64| central(g, t);
             let x = |t: f64| state(t).links[i].com.x;
-            let z = |t: f64| state(t).links[i].com.y;
+            let z = |t: f64| state(t).links[i].com.z;
             let vx = |t: f64| state(t).links[i].com_vel.x;
-            let vz = |t: f64| state(t).links[i].com_vel.y;
+            let vz = |t: f64| state(t).links[i].com_vel.z;
             let th = |t: f64| state(t).links[i].pitch;
             let w = |t: f64| state(t).links[i].pitch_rate;
             assert_close(body.com_vel.x, fd(&x), 1e-6, 1e-3, "x_dot");
-            assert_close(body.com_vel.y, fd(&z), 1e-6, 1e-3, "z_dot");
+            assert_close(body.com_vel.z, fd(&z), 1e-6, 1e-3, "z_dot");
             assert_close(body.com_acc.x, fd(&vx), 1e-6, 1e-2, "x_ddot");
-            assert_close(body.com_acc.y, fd(&vz), 1e-6, 1e-2, "z_ddot");
+            assert_close(body.com_acc.z, fd(&vz), 1e-6, 1e-2, "z_ddot");
             assert_close(body.pitch_rate, fd(&th), 1e-6, 1e-3, "omega");
             assert_close(body.pitch_acc, fd(&w), 1e-6, 1e-2, "omega_dot");
         }
@@ -94,7 +94,7 @@ fn ground_reaction_is_rate_of_linear_momentum() {
         );
         assert_close(
             r.normal - weight,
-            central(|t| p(t).y, t),
+            central(|t| p(t).z, t),
             1e-6,
             1e-2,
             "F_N - Mg = dP_z/dt",
@@ -108,7 +108,7 @@ fn inertial_moment_is_rate_of_momentum_about_any_point() {
     for seed in 0..10 {
         let traj = Trajectory::<2>::from_seed(3000 + seed);
         let t = 0.21 * seed as f64;
-        let point = zmp_core::Vec2::new(0.02 * seed as f64 - 0.1, -0.05);
+        let point = zmp_core::Sagittal::new(0.02 * seed as f64 - 0.1, -0.05);
         let k = |t: f64| {
             let s = forward_kinematics(&chain, &traj.at::<f64>(t));
             momentum::angular_momentum_about(&chain, &s, point)

@@ -5,7 +5,7 @@ mod common;
 use common::{assert_close, leg};
 use proptest::prelude::*;
 use zmp_core::{
-    ControllerConfig, JointState, MomentumController, Status, TickInput, Vec2, ankle, cop,
+    ControllerConfig, JointState, MomentumController, Sagittal, Status, TickInput, ankle, cop,
     dynamics, forward_kinematics, momentum, reaction, reference::DESKTOP_LEG,
 };
 
@@ -85,10 +85,10 @@ proptest! {
     fn point_shift(j in joint_state(), a in prop::array::uniform2(-1.0..1.0f64), b in prop::array::uniform2(-1.0..1.0f64)) {
         let c = DESKTOP_LEG;
         let s = forward_kinematics(&c, &j);
-        let (a, b) = (Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]));
+        let (a, b) = (Sagittal::new(a[0], a[1]), Sagittal::new(b[0], b[1]));
         let p = momentum::linear_momentum(&c, &s);
         let d = a - b;
-        let shifted = momentum::angular_momentum_about(&c, &s, a) + d.y * p.x - d.x * p.y;
+        let shifted = momentum::angular_momentum_about(&c, &s, a) + d.z * p.x - d.x * p.z;
         assert_close(momentum::angular_momentum_about(&c, &s, b), shifted, 1e-10, 1e-2, "point shift");
     }
 
@@ -103,7 +103,7 @@ proptest! {
         let p = reaction::zmp_from_motion(&c, &s).unwrap();
         let tau = dynamics::inverse_dynamics(&c, &j)[0];
         assert_close(ankle::ankle_torque_for_zmp(&c.foot, c.gravity, r, p), tau, 1e-10, 0.1, "eq. 5");
-        let m = reaction::reaction_moment_about(&c, &s, Vec2::new(p, -c.foot.ankle_height));
+        let m = reaction::reaction_moment_about(&c, &s, Sagittal::new(p, -c.foot.ankle_height));
         assert_close(m, 0.0, 1e-10, 1.0, "moment at the ZMP");
     }
 

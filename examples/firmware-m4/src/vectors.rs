@@ -2,19 +2,19 @@
 //! do not edit; `ZMP_WRITE_VECTORS=1 cargo test -p zmp-tests --test firmware_vectors`
 //! rewrites this file. Floats are stored as their bits so NaN and infinities survive.
 
-use zmp_core::{Chain, Foot, Link, Sole, Vec2};
+use zmp_core::{Chain, Foot, Link, Sagittal, Sole, SolePoint};
 
 /// `zmp_core::reference::DESKTOP_LEG` cast to f32.
 pub static LEG: Chain<f32, 2> = Chain {
     gravity: f32::from_bits(0x411cf5c3),
     foot: Foot {
         mass: f32::from_bits(0x3e800000),
-        com: Vec2::new(f32::from_bits(0x3cf5c28f), f32::from_bits(0xbcf5c28f)),
+        com: Sagittal::new(f32::from_bits(0x3cf5c28f), f32::from_bits(0xbcf5c28f)),
         ankle_height: f32::from_bits(0x3d23d70a),
         sole: Sole { heel: f32::from_bits(0xbd4ccccd), toe: f32::from_bits(0x3de147ae), right: f32::from_bits(0xbd23d70a), left: f32::from_bits(0x3d23d70a) },
-        corners: [Vec2::new(f32::from_bits(0xbd3851ec), f32::from_bits(0x3d0f5c29)), Vec2::new(f32::from_bits(0xbd3851ec), f32::from_bits(0xbd0f5c29)), Vec2::new(f32::from_bits(0x3dd70a3d), f32::from_bits(0x3d0f5c29)), Vec2::new(f32::from_bits(0x3dd70a3d), f32::from_bits(0xbd0f5c29))],
+        corners: [SolePoint::new(f32::from_bits(0xbd3851ec), f32::from_bits(0x3d0f5c29)), SolePoint::new(f32::from_bits(0xbd3851ec), f32::from_bits(0xbd0f5c29)), SolePoint::new(f32::from_bits(0x3dd70a3d), f32::from_bits(0x3d0f5c29)), SolePoint::new(f32::from_bits(0x3dd70a3d), f32::from_bits(0xbd0f5c29))],
     },
-    links: [Link { mass: f32::from_bits(0x3eb33333), inertia: f32::from_bits(0x3a449ba6), com: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x3da3d70a)), joint: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x00000000)) }, Link { mass: f32::from_bits(0x3ee66666), inertia: f32::from_bits(0x3a9d4952), com: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x3dcccccd)), joint: Vec2::new(f32::from_bits(0x00000000), f32::from_bits(0x3e23d70a)) }],
+    links: [Link { mass: f32::from_bits(0x3eb33333), inertia: f32::from_bits(0x3a449ba6), com: Sagittal::new(f32::from_bits(0x00000000), f32::from_bits(0x3da3d70a)), joint: Sagittal::new(f32::from_bits(0x00000000), f32::from_bits(0x00000000)) }, Link { mass: f32::from_bits(0x3ee66666), inertia: f32::from_bits(0x3a9d4952), com: Sagittal::new(f32::from_bits(0x00000000), f32::from_bits(0x3dcccccd)), joint: Sagittal::new(f32::from_bits(0x00000000), f32::from_bits(0x3e23d70a)) }],
 };
 
 /// Ticks in the sequence: first the closed-loop ones, then the special paths.
