@@ -30,7 +30,7 @@
 //! valid.
 
 use crate::{
-    Calibration, Chain, CopReading, JointState, ModelError, Real, Status,
+    Calibration, Chain, CopReading, Foot, JointState, ModelError, Real, Status,
     ankle::ankle_torque_for_point_p,
     cop::center_of_pressure,
     forward_kinematics,
@@ -39,6 +39,11 @@ use crate::{
 };
 
 /// How the controller obtains the tangential ground force `F_T`.
+///
+/// With the `serde` feature, an internally tagged map: `{ kind = "zero" }` or
+/// `{ kind = "momentum_derivative", cutoff = 30.0 }` (`cutoff` may be left out: 30 Hz; any
+/// other key is an error). Written by hand, not derived: serde's derive of an internally
+/// tagged enum buffers the map and needs `alloc`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TangentialForce<T> {
     /// Quasi-static: `F_T = 0`.
@@ -46,14 +51,223 @@ pub enum TangentialForce<T> {
     /// `F_T = dP_x/dt` by differencing the encoder estimate of the linear momentum, low-pass
     /// filtered at `cutoff` Hz (first order, bilinear-free backward Euler).
     MomentumDerivative {
-        /// Cut-off frequency of the low-pass filter, Hz.
+        /// Cut-off frequency of the low-pass filter, Hz. Default 30.
         cutoff: T,
     },
 }
 
-/// Parameters of the controller. All may be changed between ticks with
-/// [`MomentumController::set_config`]; `K_ref` comes with every tick.
+#[cfg(feature = "serde")]
+mod tangential_force_serde {
+    use super::{Real, TangentialForce, default_cutoff};
+    use core::fmt;
+    use core::marker::PhantomData;
+    use serde::de::{self, MapAccess, Visitor};
+    use serde::ser::SerializeStruct;
+
+    const FIELDS: &[&str] = &["kind", "cutoff"];
+
+    #[derive(serde::Deserialize)]
+    #[serde(field_identifier, rename_all = "snake_case")]
+    enum Key {
+        Kind,
+        Cutoff,
+    }
+
+    #[derive(serde::Deserialize)]
+    #[serde(variant_identifier, rename_all = "snake_case")]
+    enum Kind {
+        Zero,
+        MomentumDerivative,
+    }
+
+    impl<T: Real + serde::Serialize> serde::Serialize for TangentialForce<T> {
+        fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            match self {
+                Self::Zero => {
+                    let mut map = serializer.serialize_struct("TangentialForce", 1)?;
+                    map.serialize_field("kind", "zero")?;
+                    map.end()
+                }
+                Self::MomentumDerivative { cutoff } => {
+                    let mut map = serializer.serialize_struct("TangentialForce", 2)?;
+                    map.serialize_field("kind", "momentum_derivative")?;
+                    map.serialize_field("cutoff", cutoff)?;
+                    map.end()
+                }
+            }
+        }
+    }
+
+    impl<'de, T: Real + serde::Deserialize<'de>> serde::Deserialize<'de> for TangentialForce<T> {
+        fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            deserializer.deserialize_struct(
+                "TangentialForce",
+                FIELDS,
+                TangentialVisitor(PhantomData),
+            )
+        }
+    }
+
+    struct TangentialVisitor<T>(PhantomData<T>);
+
+    impl<'de, T: Real + serde::Deserialize<'de>> Visitor<'de> for TangentialVisitor<T> {
+        type Value = TangentialForce<T>;
+
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("a map with `kind` (\"zero\" or \"momentum_derivative\") and `cutoff`")
+        }
+
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let (mut kind, mut cutoff) = (None, None);
+            while let Some(key) = map.next_key::<Key>()? {
+                match key {
+                    Key::Kind if kind.is_some() => return Err(de::Error::duplicate_field("kind")),
+                    Key::Kind => kind = Some(map.next_value::<Kind>()?),
+                    Key::Cutoff if cutoff.is_some() => {
+                        return Err(de::Error::duplicate_field("cutoff"));
+                    }
+                    Key::Cutoff => cutoff = Some(map.next_value::<T>()?),
+                }
+            }
+            match kind {
+                None => Err(de::Error::missing_field("kind")),
+                Some(Kind::Zero) if cutoff.is_some() => Err(de::Error::custom(
+                    "`cutoff` is not a field of kind \"zero\"",
+                )),
+                Some(Kind::Zero) => Ok(TangentialForce::Zero),
+                Some(Kind::MomentumDerivative) => Ok(TangentialForce::MomentumDerivative {
+                    cutoff: cutoff.unwrap_or_else(default_cutoff),
+                }),
+            }
+        }
+    }
+}
+
+/// The default cut-off of the `F_T` filter, 30 Hz.
+fn default_cutoff<T: Real>() -> T {
+    T::lit(30.0)
+}
+
+/// The default source of `F_T`: the momentum derivative filtered at 30 Hz.
+impl<T: Real> Default for TangentialForce<T> {
+    fn default() -> Self {
+        Self::MomentumDerivative {
+            cutoff: default_cutoff(),
+        }
+    }
+}
+
+/// The controller's settings as a user or a scenario file gives them: the parameters of the
+/// law (paper eqs. 6, 11, 14) with their defaults, declared here once. What depends on the
+/// robot and the host — the tick period, the calibration of the cells, the motor's torque
+/// limit and the ankle height for `phi1` — is supplied by [`ControllerSettings::resolve`].
+///
+/// With the `serde` feature, every field may be left out (it takes its default) and an
+/// unknown field is an error, e.g. in TOML:
+///
+/// ```toml
+/// gain = 10.0
+/// phi1 = 0.04                 # or absent: the ankle height
+/// sole_margin = 0.005
+/// torque_limit = 2.0          # or absent: the host's default (the motor's limit)
+/// min_normal_force = 0.5
+/// tangential_force = { kind = "momentum_derivative", cutoff = 30.0 }   # or { kind = "zero" }
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
+pub struct ControllerSettings<T> {
+    /// Gain `k` of the law, 1/s: `dK/dt = k (K_ref - K)` (eq. 15). Default 10.
+    pub gain: T,
+    /// Depth `phi1` of `Psi` below the ankle, m. `None` (default): the ankle height `h`, so
+    /// `Psi` is on the ground as in the paper's experiment.
+    pub phi1: Option<T>,
+    /// Margin between the commanded ZMP and the heel and toe edges, m. Default 0.005.
+    pub sole_margin: T,
+    /// Limit of the ankle torque magnitude, N m. `None` (default): the `default_torque_limit`
+    /// given to [`ControllerSettings::resolve`] (the ankle motor's limit).
+    pub torque_limit: Option<T>,
+    /// Normal force below which the foot counts as unloaded, N. Default 0.5.
+    pub min_normal_force: T,
+    /// Source of `F_T`. Default: the momentum derivative filtered at 30 Hz.
+    pub tangential_force: TangentialForce<T>,
+}
+
+impl<T: Real> Default for ControllerSettings<T> {
+    fn default() -> Self {
+        Self {
+            gain: T::lit(10.0),
+            phi1: None,
+            sole_margin: T::lit(0.005),
+            torque_limit: None,
+            min_normal_force: T::lit(0.5),
+            tangential_force: TangentialForce::default(),
+        }
+    }
+}
+
+impl<T: Real> ControllerSettings<T> {
+    /// The full configuration for a robot with this foot (its ankle height is the default
+    /// `phi1`), a tick period `dt` (s), the cells' `calibration`, and the torque limit (N m)
+    /// to use when the settings give none. Not validated: [`MomentumController::new`] does.
+    pub fn resolve(
+        &self,
+        foot: &Foot<T>,
+        dt: T,
+        calibration: Calibration<T>,
+        default_torque_limit: T,
+    ) -> ControllerConfig<T> {
+        ControllerConfig {
+            gain: self.gain,
+            phi1: self.phi1.unwrap_or(foot.ankle_height),
+            sole_margin: self.sole_margin,
+            torque_limit: self.torque_limit.unwrap_or(default_torque_limit),
+            min_normal_force: self.min_normal_force,
+            dt,
+            tangential_force: self.tangential_force,
+            calibration,
+        }
+    }
+
+    /// The settings that [`resolve`](Self::resolve) to `config`, both optional values given
+    /// (the inverse up to the host-supplied parts: `dt` and the calibration).
+    pub fn from_config(config: &ControllerConfig<T>) -> Self {
+        Self {
+            gain: config.gain,
+            phi1: Some(config.phi1),
+            sole_margin: config.sole_margin,
+            torque_limit: Some(config.torque_limit),
+            min_normal_force: config.min_normal_force,
+            tangential_force: config.tangential_force,
+        }
+    }
+}
+
+/// Parameters of the controller. All may be changed between ticks with
+/// [`MomentumController::set_config`]; `K_ref` comes with every tick. Built from
+/// [`ControllerSettings::resolve`] or [`ControllerConfig::for_chain`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct ControllerConfig<T> {
     /// Gain `k` of the law, 1/s: `dK/dt = k (K_ref - K)`. `k = 1` is the paper's eq. (14).
     pub gain: T,
@@ -74,22 +288,22 @@ pub struct ControllerConfig<T> {
 }
 
 impl<T: Real> ControllerConfig<T> {
-    /// Defaults for a desktop leg at 1 kHz: `k = 10 /s`, `phi1 = h`, 5 mm margin, 2 N m torque
-    /// limit, 0.5 N minimum load, `F_T` from the momentum derivative filtered at 30 Hz, unit
-    /// calibration.
+    /// The tick period of [`ControllerConfig::for_chain`], s (1 kHz).
+    pub const DESKTOP_DT: f64 = 0.001;
+    /// The torque limit of [`ControllerConfig::for_chain`], N m (the desktop leg's motor).
+    pub const DESKTOP_TORQUE_LIMIT: f64 = 2.0;
+
+    /// Defaults for a desktop leg at 1 kHz: [`ControllerSettings::default`] (`k = 10 /s`,
+    /// `phi1 = h`, 5 mm margin, 0.5 N minimum load, `F_T` from the momentum derivative
+    /// filtered at 30 Hz) resolved with `dt` = [`Self::DESKTOP_DT`], a torque limit of
+    /// [`Self::DESKTOP_TORQUE_LIMIT`] and unit calibration.
     pub fn for_chain<const N: usize>(chain: &Chain<T, N>) -> Self {
-        Self {
-            gain: T::lit(10.0),
-            phi1: chain.foot.ankle_height,
-            sole_margin: T::lit(0.005),
-            torque_limit: T::lit(2.0),
-            min_normal_force: T::lit(0.5),
-            dt: T::lit(0.001),
-            tangential_force: TangentialForce::MomentumDerivative {
-                cutoff: T::lit(30.0),
-            },
-            calibration: Calibration::identity(),
-        }
+        ControllerSettings::default().resolve(
+            &chain.foot,
+            T::lit(Self::DESKTOP_DT),
+            Calibration::identity(),
+            T::lit(Self::DESKTOP_TORQUE_LIMIT),
+        )
     }
 }
 
@@ -272,6 +486,11 @@ impl<T: Real> TangentialEstimate<T> {
 /// with [`MomentumController::filter_state`] and restore it with
 /// [`MomentumController::set_filter_state`] to move a running controller (e.g. pickling it).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct FilterState<T> {
     /// `P_x` of the previous valid tick, kg m/s (`None` right after power-up or a gap).
     pub previous_momentum: Option<T>,

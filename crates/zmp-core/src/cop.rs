@@ -13,6 +13,11 @@ use crate::{Foot, Real};
 /// Per-cell linear calibration of the corner sensors: `f_k = gain_k (raw_k - offset_k)`,
 /// with `raw` in the sensor's units (N after the factory scale) and `f` in N.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Calibration<T> {
     /// Gain of each cell, N per raw unit.
     pub gain: [T; 4],

@@ -31,6 +31,14 @@
 //!   [`any::AnyRig`]) for hosts that read the model at run time.
 //! - [`dynamics`]: forward and inverse dynamics of the chain on a fixed foot (for closed-loop
 //!   checks and host-side simulation without a physics engine).
+//!
+//! ## Features
+//! - `std` (default): the standard library's float functions instead of libm.
+//! - `serde`: `Serialize` and `Deserialize` (no_std, no allocation) on the model
+//!   ([`Chain`], [`Foot`], [`Link`], [`Sole`], [`Sagittal`]), the configuration
+//!   ([`ControllerSettings`], [`ControllerConfig`], [`TangentialForce`], [`Calibration`]),
+//!   [`Status`] (as its bits) and [`FilterState`]. Const-generic arrays go through
+//!   the module `serde_array`.
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 #![deny(
     clippy::unwrap_used,
@@ -51,11 +59,13 @@ pub mod reaction;
 pub mod reference;
 pub mod sagittal;
 mod scalar;
+#[cfg(feature = "serde")]
+pub mod serde_array;
 mod status;
 
 pub use controller::{
-    ConfigError, ControllerConfig, FilterState, MomentumController, TangentialForce, TickInput,
-    TickOutput,
+    ConfigError, ControllerConfig, ControllerSettings, FilterState, MomentumController,
+    TangentialForce, TickInput, TickOutput,
 };
 pub use cop::{Calibration, CenterOfPressure, CopReading};
 pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};

@@ -30,11 +30,20 @@
 //! };
 //! assert!(LEG.validate().is_ok());
 //! ```
+//!
+//! With the `serde` feature every model type is (de)serialisable: structs as maps with their
+//! field names (unknown fields refused), [`Sagittal`] as `{ x, z }`, a [`SolePoint`] corner as
+//! `[x, y]`, and `links` as a sequence of exactly `N` links.
 
 use crate::{Real, Sagittal, SolePoint};
 
 /// The sole rectangle in the foot frame (origin at the ankle, x forward, y left), in m.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Sole<T> {
     /// x of the heel edge (the rear edge), m. Usually negative.
     pub heel: T,
@@ -66,6 +75,17 @@ impl<T: Real> Sole<T> {
 
 /// Link 0: the foot, flat and still on the ground while the controller runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct Foot<T> {
     /// Mass of the foot, kg (its weight enters the ankle torque, eq. 6).
     pub mass: T,
@@ -82,6 +102,11 @@ pub struct Foot<T> {
 
 /// A rigid link above the foot, attached to its parent by a revolute joint about +y.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Link<T> {
     /// Mass, kg.
     pub mass: T,
@@ -98,12 +123,25 @@ pub struct Link<T> {
 /// A planar chain: the foot and `N` links above it (joint `i` connects link `i - 1`, or the
 /// foot for `i = 0`, to link `i`; joint 0 is the ankle).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct Chain<T, const N: usize> {
     /// Gravitational acceleration `g`, m/s², acting along −z.
     pub gravity: T,
     /// Link 0.
     pub foot: Foot<T>,
-    /// Links 1..=N of the paper (index 0 here is the shank on the ankle).
+    /// Links 1..=N of the paper (index 0 here is the shank on the ankle). With `serde`, a
+    /// sequence of exactly `N` links.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub links: [Link<T>; N],
 }
 

@@ -23,6 +23,11 @@ pub type SolePoint<T> = nalgebra::Vector2<T>;
 /// unless said otherwise. Units are those of the quantity (m for positions, m/s, m/s²,
 /// kg m/s); the type carries the plane, not the unit.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Sagittal<T> {
     /// Forward component.
     pub x: T,

@@ -109,3 +109,28 @@ impl core::fmt::Debug for Status {
         f.write_str(")")
     }
 }
+
+/// With the `serde` feature, a status is its bits ([`Status::bits`]), a `u8`.
+#[cfg(feature = "serde")]
+impl serde::Serialize for Status {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_u8(self.0)
+    }
+}
+
+/// Reads the bits of [`Status::bits`]; a bit that is no flag is an error (not dropped, as
+/// [`Status::from_bits`] does).
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for Status {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let bits = <u8 as serde::Deserialize>::deserialize(deserializer)?;
+        let status = Self::from_bits(bits);
+        if status.0 != bits {
+            return Err(serde::de::Error::invalid_value(
+                serde::de::Unexpected::Unsigned(bits.into()),
+                &"status bits 0..=127",
+            ));
+        }
+        Ok(status)
+    }
+}
