@@ -12,15 +12,22 @@ fn leg() -> SimConfig {
     SimConfig {
         model: concat!(env!("CARGO_MANIFEST_DIR"), "/../models/leg.urdf").into(),
         substeps: 4,
-        knee_servo: zmp_sim::ServoConfig {
-            reference: Waveform::Sine {
-                offset: 0.0,
-                amplitude: 0.3,
-                frequency: 0.5,
-                phase: 0.0,
+        joints: [(
+            "knee".to_string(),
+            zmp_sim::JointConfig {
+                servo: zmp_sim::ServoConfig {
+                    reference: Some(Waveform::Sine {
+                        offset: 0.0,
+                        amplitude: 0.3,
+                        frequency: 0.5,
+                        phase: 0.0,
+                    }),
+                    ..zmp_sim::ServoConfig::default()
+                },
+                ..zmp_sim::JointConfig::default()
             },
-            ..zmp_sim::ServoConfig::default()
-        },
+        )]
+        .into(),
         ..SimConfig::default()
     }
 }

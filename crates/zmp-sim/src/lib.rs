@@ -11,7 +11,8 @@
 //!
 //! ## Design
 //! - **Multibody joints.** The foot is the free root of one rapier multibody (reduced
-//!   coordinates) and the shank and upper link hang on revolute multibody joints. The joints
+//!   coordinates) and the links above it (1 to 6, any planar chain zmp-core takes) hang on
+//!   revolute multibody joints. The joints
 //!   are then exact (no constraint drift or joint compliance to pollute the ZMP to the
 //!   hundredth of a millimetre), joint friction is rapier's per-DoF dry friction
 //!   (`frictionloss`, a stick–slip constraint) plus implicit viscous damping, and the
@@ -38,15 +39,18 @@
 pub mod config;
 mod error;
 pub mod model;
+mod sample;
 pub mod sensors;
+pub mod signals;
 mod sim;
 mod world;
 
 pub use config::{
     AnkleControl, ControllerParams, Disturbance, EncoderConfig, FallConfig, FsrConfig,
-    GroundConfig, InitialState, JointConfig, MotorConfig, SensorConfig, ServoConfig, SimConfig,
+    GroundConfig, JointConfig, MotorConfig, SensorConfig, ServoConfig, SimConfig,
     TangentialForceMode, Waveform, ZmpMode,
 };
 pub use error::SimError;
 pub use model::RobotModel;
-pub use sim::{Event, EventKind, FallReason, Sample, SimOutput, Simulation};
+pub use sample::{Event, EventKind, FallReason, JointSample, Sample, SimOutput};
+pub use sim::Simulation;

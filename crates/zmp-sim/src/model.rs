@@ -1,8 +1,9 @@
 //! The URDF loader: one file gives both the rapier bodies and the zmp-core chain.
 //!
 //! Conventions (documented in `models/leg.urdf`):
-//! - a serial chain of revolute joints about +y from the root link (the foot); every joint
-//!   origin has `rpy = 0`; every link frame has its origin at the joint that carries it;
+//! - a serial chain of 1 to 6 revolute joints about +y from the root link (the foot); every
+//!   joint origin has `rpy = 0`; every link frame has its origin at the joint that carries it;
+//!   the joint names name the joints everywhere else (`[sim.joints.<name>]`, the signals);
 //! - the foot has a `<visual name="sole">` box: its x–y extent is the sole rectangle, its
 //!   bottom face the sole plane `z = -h`;
 //! - massless fixed children of the foot named `corner_0` .. `corner_3` are the corner force
@@ -13,7 +14,8 @@
 
 use std::path::{Path, PathBuf};
 
-use zmp_core::{Chain, Foot, Link, Sole, Vec2};
+use zmp_core::any::{AnyChain, MAX_LINKS};
+use zmp_core::{Chain, Foot, Link, ModelError, Sole, Vec2};
 
 use crate::SimError;
 
@@ -318,7 +320,7 @@ impl RobotModel {
         })
     }
 
-    /// Number of actuated joints (1 for the pendulum rig, 2 for the leg).
+    /// Number of actuated joints (1 for the pendulum rig, 2 for the leg, 3 for leg3).
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
@@ -356,6 +358,50 @@ impl RobotModel {
             })
     }
 
+    /// The names of the actuated joints in chain order (joint 0, the ankle, first).
+    pub fn joint_names(&self) -> Vec<String> {
+        self.joints.iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// The foot of the zmp-core chain.
+    fn foot(&self) -> Foot<f64> {
+        let foot_body = &self.bodies[0];
+        Foot {
+            mass: foot_body.mass,
+            com: Vec2::new(foot_body.com[0], foot_body.com[2]),
+            ankle_height: self.ankle_height,
+            sole: self.sole,
+            corners: self.corners,
+        }
+    }
+
+    /// The zmp-core link on joint `i`.
+    fn link(&self, i: usize) -> Link<f64> {
+        let body = &self.bodies[i + 1];
+        let joint = &self.joints[i];
+        Link {
+            mass: body.mass,
+            inertia: body.inertia[1][1],
+            com: Vec2::new(body.com[0], body.com[2]),
+            joint: Vec2::new(joint.origin[0], joint.origin[2]),
+        }
+    }
+
+    /// The zmp-core chain of this model for its link count (1 to
+    /// [`zmp_core::any::MAX_LINKS`]) and gravity `g` (m/s²), validated by zmp-core.
+    pub fn any_chain(&self, gravity: f64) -> Result<AnyChain<f64>, SimError> {
+        let links: Vec<Link<f64>> = (0..self.joints.len()).map(|i| self.link(i)).collect();
+        AnyChain::new(gravity, self.foot(), &links).map_err(|e| match e {
+            ModelError::LinkCount { links } => model_err(
+                &self.path,
+                format!(
+                    "{links} actuated joints: zmp-sim supports 1 to {MAX_LINKS} (zmp-core's `any`)"
+                ),
+            ),
+            e => SimError::Chain(e),
+        })
+    }
+
     /// The zmp-core chain of this model with `N` links above the foot and gravity `g`
     /// (m/s²), validated by zmp-core.
     pub fn chain<const N: usize>(&self, gravity: f64) -> Result<Chain<f64, N>, SimError> {
@@ -368,27 +414,10 @@ impl RobotModel {
                 ),
             ));
         }
-        let foot_body = &self.bodies[0];
-        let links: [Link<f64>; N] = core::array::from_fn(|i| {
-            let body = &self.bodies[i + 1];
-            let joint = &self.joints[i];
-            Link {
-                mass: body.mass,
-                inertia: body.inertia[1][1],
-                com: Vec2::new(body.com[0], body.com[2]),
-                joint: Vec2::new(joint.origin[0], joint.origin[2]),
-            }
-        });
         let chain = Chain {
             gravity,
-            foot: Foot {
-                mass: foot_body.mass,
-                com: Vec2::new(foot_body.com[0], foot_body.com[2]),
-                ankle_height: self.ankle_height,
-                sole: self.sole,
-                corners: self.corners,
-            },
-            links,
+            foot: self.foot(),
+            links: core::array::from_fn(|i| self.link(i)),
         };
         chain.validate().map_err(SimError::Chain)?;
         Ok(chain)

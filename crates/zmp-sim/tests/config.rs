@@ -50,10 +50,9 @@ fn a_missing_urdf_is_named() {
 
 #[test]
 fn an_absent_joint_is_named() {
-    let err = error_of(SimConfig {
-        knee_joint: "hip".into(),
-        ..common::leg()
-    });
+    let mut config = common::leg();
+    config.joint_mut("hip").coulomb = Some(0.01);
+    let err = error_of(config);
     match &err {
         SimError::MissingJoint { name, available } => {
             assert_eq!(name, "hip");
@@ -104,8 +103,8 @@ fn a_negative_mass_in_the_urdf_is_named() {
 #[test]
 fn negative_parameters_are_refused() {
     let mut config = common::leg();
-    config.ankle.coulomb = Some(-0.01);
-    assert_eq!(field_of(&error_of(config)), "ankle.coulomb");
+    config.joint_mut("ankle").coulomb = Some(-0.01);
+    assert_eq!(field_of(&error_of(config)), "joints.ankle.coulomb");
     let mut config = common::leg();
     config.sensors.fsr.range = 0.0;
     assert_eq!(field_of(&error_of(config)), "sensors.fsr.range");
@@ -132,7 +131,7 @@ fn a_toml_scenario_maps_onto_the_config() {
         duration = 2.0
         seed = 7
 
-        [ankle]
+        [joints.ankle]
         coulomb = 0.01
 
         [ankle_control]
@@ -140,7 +139,7 @@ fn a_toml_scenario_maps_onto_the_config() {
         kp = 30.0
         kd = 1.0
 
-        [knee_servo.reference]
+        [joints.knee.servo.reference]
         kind = "sine"
         amplitude = 0.3
         frequency = 0.5
@@ -162,10 +161,18 @@ fn a_toml_scenario_maps_onto_the_config() {
     assert_eq!(config.duration, 2.0);
     assert_eq!(config.seed, 7);
     assert_eq!(config.dt, 0.001, "left-out fields take their defaults");
-    assert_eq!(config.ankle.coulomb, Some(0.01));
+    assert_eq!(config.joints["ankle"].coulomb, Some(0.01));
     assert!(matches!(&config.ankle_control, AnkleControl::Stiff(s) if s.kp == 30.0 && s.ki == 0.0));
     assert!(
-        matches!(config.knee_servo.reference, Waveform::Sine { frequency, .. } if frequency == 0.5)
+        matches!(config.joints["knee"].servo.reference, Some(Waveform::Sine { frequency, .. }) if frequency == 0.5)
+    );
+    assert_eq!(
+        config.joints["knee"].initial, 0.0,
+        "the initial angle defaults to 0"
+    );
+    assert_eq!(
+        config.joints["ankle"].servo.reference, None,
+        "a servo holds its initial angle by default"
     );
     assert_eq!(config.k_ref.at(0.5), 0.0);
     assert_eq!(config.k_ref.at(1.5), 0.005);
@@ -193,4 +200,26 @@ fn misspelt_fields_are_refused() {
         toml::from_str::<SimConfig>("[k_ref]\nkind = \"constant\"\nvalue = 0.0\nextra = 1")
             .is_err()
     );
+}
+
+#[test]
+fn the_shipped_scenarios_build() {
+    let dir = common::models().join("../scenarios");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let table: toml::Table = toml::from_str(&text).unwrap();
+        let sim = table.get("sim").cloned().expect("a [sim] table");
+        let config: SimConfig = sim
+            .try_into()
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Simulation::with_base_dir(config, &dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        n += 1;
+    }
+    assert!(n >= 5, "{n} scenarios");
 }

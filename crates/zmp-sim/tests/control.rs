@@ -37,7 +37,7 @@ fn fit_exponential(points: &[(f64, f64)], t0: f64) -> (f64, f64) {
 
 fn step_run(coulomb: f64, duration: f64) -> Vec<Sample> {
     let mut config = common::frictionless(common::leg());
-    config.ankle.coulomb = Some(coulomb);
+    config.joint_mut("ankle").coulomb = Some(coulomb);
     config.duration = duration;
     config.sensors = common::ideal_sensors();
     config.k_ref = Waveform::Step {

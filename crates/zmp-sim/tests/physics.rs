@@ -67,12 +67,12 @@ fn knee_sinusoid_true_cop_matches_zmp_from_motion() {
     let mut config = common::leg();
     config.duration = 2.0;
     config.sensors = common::ideal_sensors();
-    config.knee_servo.reference = Waveform::Sine {
+    config.joint_mut("knee").servo.reference = Some(Waveform::Sine {
         offset: 0.0,
         amplitude: 0.3,
         frequency: 1.0,
         phase: 0.0,
-    };
+    });
     let out = Simulation::new(config).unwrap().run();
     assert!(out.fall_time.is_none(), "{:?}", out.events);
     let s: Vec<&Sample> = window(&out.samples, 0.2, 2.0).collect();
@@ -90,7 +90,10 @@ fn knee_sinusoid_true_cop_matches_zmp_from_motion() {
         "the knee motion must move the CoP (swing {swing} m)"
     );
     // The knee follows its reference.
-    let track = common::rms(s.iter().map(|s| s.knee_angle_true - s.knee_reference));
+    let track = common::rms(
+        s.iter()
+            .map(|s| s.joints[1].angle_true - s.joints[1].reference),
+    );
     assert!(track < 0.05, "knee tracking {track} rad RMS");
 }
 

@@ -57,12 +57,12 @@ fn zmp_sawtooth_on_the_pendulum_rig() {
 fn momentum_zero_with_the_knee_on_a_sinusoid() {
     let mut config = common::leg();
     config.duration = 3.0;
-    config.knee_servo.reference = Waveform::Sine {
+    config.joint_mut("knee").servo.reference = Some(Waveform::Sine {
         offset: 0.0,
         amplitude: 0.3,
         frequency: 0.5,
         phase: 0.0,
-    };
+    });
     let out = Simulation::new(config).unwrap().run();
     assert!(out.fall_time.is_none(), "{:?}", out.events);
     let k = common::rms(after(&out.samples, 0.2).map(|s| s.momentum_true));
@@ -83,7 +83,7 @@ fn stiff_ankle_baseline_stands_and_takes_a_tap() {
         kp: 30.0,
         ki: 0.0,
         kd: 1.0,
-        reference: Waveform::Constant { value: 0.0 },
+        reference: Some(Waveform::Constant { value: 0.0 }),
     });
     config.disturbances.push(Disturbance::Pulse {
         point: "A".into(),
@@ -95,14 +95,14 @@ fn stiff_ankle_baseline_stands_and_takes_a_tap() {
     assert!(out.fall_time.is_none(), "{:?}", out.events);
     let end = out.samples.last().unwrap();
     assert!(
-        end.ankle_angle_true.abs() < 0.01,
+        end.joints[0].angle_true.abs() < 0.01,
         "ankle at {}",
-        end.ankle_angle_true
+        end.joints[0].angle_true
     );
     let peak = out
         .samples
         .iter()
-        .map(|s| s.ankle_angle_true.abs())
+        .map(|s| s.joints[0].angle_true.abs())
         .fold(0.0, f64::max);
     assert!(peak > 1e-3, "the tap must move the ankle (peak {peak} rad)");
 }

@@ -34,9 +34,10 @@ pub fn ideal_sensors() -> SensorConfig {
     }
 }
 
-/// No joint friction at ankle and knee.
+/// No joint friction at the leg's ankle and knee.
 pub fn frictionless(mut c: SimConfig) -> SimConfig {
-    for j in [&mut c.ankle, &mut c.knee] {
+    for name in ["ankle", "knee"] {
+        let j = c.joint_mut(name);
         j.coulomb = Some(0.0);
         j.viscous = Some(0.0);
     }

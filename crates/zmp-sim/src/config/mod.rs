@@ -1,0 +1,230 @@
+//! The simulation's configuration: a plain serde struct, so a TOML scenario maps onto it.
+//!
+//! Every struct is `#[serde(deny_unknown_fields, default)]`: a field left out takes the
+//! default documented on it, a misspelt field is an error. A configuration that names only a
+//! model and a duration runs with the defaults of every joint. Units are SI (s, m, kg, N,
+//! N m, N m s, rad); [`SimConfig::validate`] checks every number that does not need the
+//! model, and [`crate::Simulation`] checks the rest against it (joint names, friction, the
+//! motor limit of a joint without `<limit effort>`).
+//!
+//! - [`waveform`]: [`Waveform`], signals of time;
+//! - [`joints`]: per-joint motor, friction, initial angle and servo ([`JointConfig`]);
+//! - [`sensors`]: FSR cells and encoders;
+//! - [`control`]: what drives the ankle, the momentum controller's parameters;
+//! - [`scene`]: ground, disturbances, fall detection.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+pub mod control;
+pub mod joints;
+pub mod scene;
+pub mod sensors;
+pub mod waveform;
+
+pub use control::{AnkleControl, ControllerParams, TangentialForceMode, ZmpMode};
+pub use joints::{JointConfig, MotorConfig, ServoConfig};
+pub use scene::{Disturbance, FallConfig, GroundConfig};
+pub use sensors::{EncoderConfig, FsrConfig, SensorConfig};
+pub use waveform::Waveform;
+
+/// The whole simulation. Build one with [`crate::Simulation::new`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// The URDF model; a relative path is resolved against the base directory given to
+    /// [`crate::Simulation::with_base_dir`] (the current directory for `new`). Default
+    /// `models/leg.urdf`.
+    pub model: PathBuf,
+    /// Physics step and control period, s. Default 0.001 (1 kHz).
+    pub dt: f64,
+    /// Solver substeps per physics step (rapier's `num_solver_iterations`). Default 4.
+    pub substeps: usize,
+    /// Length of the run, s. Default 5.
+    pub duration: f64,
+    /// Seed of every random draw (sensor errors and noise). Default 0.
+    pub seed: u64,
+    /// Gravitational acceleration, m/s², along −z. Default 9.81.
+    pub gravity: f64,
+    /// Ground contact.
+    pub ground: GroundConfig,
+    /// The actuated joints by URDF joint name (`[sim.joints.knee]`): motor, friction,
+    /// initial angle and servo. A joint left out takes [`JointConfig::default`]; a name that
+    /// is not a joint of the model is a [`crate::SimError::MissingJoint`]. Default empty.
+    pub joints: BTreeMap<String, JointConfig>,
+    /// Sensor models.
+    pub sensors: SensorConfig,
+    /// What drives the ankle (joint 0, on the foot). Default `momentum`.
+    pub ankle_control: AnkleControl,
+    /// The momentum controller's parameters.
+    pub controller: ControllerParams,
+    /// The momentum reference `K_ref`, N m s. Default constant 0.
+    pub k_ref: Waveform,
+    /// Scheduled disturbances. Default none.
+    pub disturbances: Vec<Disturbance>,
+    /// Fall detection.
+    pub fall: FallConfig,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            model: PathBuf::from("models/leg.urdf"),
+            dt: 0.001,
+            substeps: 4,
+            duration: 5.0,
+            seed: 0,
+            gravity: 9.81,
+            ground: GroundConfig::default(),
+            joints: BTreeMap::new(),
+            sensors: SensorConfig::default(),
+            ankle_control: AnkleControl::default(),
+            controller: ControllerParams::default(),
+            k_ref: Waveform::default(),
+            disturbances: Vec::new(),
+            fall: FallConfig::default(),
+        }
+    }
+}
+
+impl SimConfig {
+    /// The configuration of joint `name` (the default if it is not given).
+    pub fn joint(&self, name: &str) -> JointConfig {
+        self.joints.get(name).cloned().unwrap_or_default()
+    }
+
+    /// The configuration of joint `name` to modify, inserting the default first.
+    pub fn joint_mut(&mut self, name: &str) -> &mut JointConfig {
+        self.joints.entry(name.to_string()).or_default()
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), crate::SimError> {
+    if v > 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(crate::SimError::config(
+            field,
+            format!("must be > 0 and finite (got {v})"),
+        ))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), crate::SimError> {
+    if v >= 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(crate::SimError::config(
+            field,
+            format!("must be >= 0 and finite (got {v})"),
+        ))
+    }
+}
+
+impl SimConfig {
+    /// Checks every number that does not need the model. [`crate::Simulation::new`] calls it.
+    pub fn validate(&self) -> Result<(), crate::SimError> {
+        positive("dt", self.dt)?;
+        if self.substeps == 0 {
+            return Err(crate::SimError::config("substeps", "must be at least 1"));
+        }
+        non_negative("duration", self.duration)?;
+        positive("gravity", self.gravity)?;
+        non_negative("ground.friction", self.ground.friction)?;
+        positive("ground.corner_radius", self.ground.corner_radius)?;
+        for (name, joint) in &self.joints {
+            let name = format!("joints.{name}");
+            if !joint.initial.is_finite() {
+                return Err(crate::SimError::config(
+                    format!("{name}.initial"),
+                    "must be finite",
+                ));
+            }
+            let m = &joint.motor;
+            positive(&format!("{name}.motor.torque_constant"), m.torque_constant)?;
+            positive(&format!("{name}.motor.gear_ratio"), m.gear_ratio)?;
+            if let Some(limit) = m.current_limit {
+                positive(&format!("{name}.motor.current_limit"), limit)?;
+            }
+            non_negative(
+                &format!("{name}.motor.current_time_constant"),
+                m.current_time_constant,
+            )?;
+            non_negative(&format!("{name}.motor.rotor_inertia"), m.rotor_inertia)?;
+            if let Some(c) = joint.coulomb {
+                non_negative(&format!("{name}.coulomb"), c)?;
+            }
+            if let Some(v) = joint.viscous {
+                non_negative(&format!("{name}.viscous"), v)?;
+            }
+        }
+        let fsr = &self.sensors.fsr;
+        positive("sensors.fsr.range", fsr.range)?;
+        non_negative("sensors.fsr.gain_error", fsr.gain_error)?;
+        non_negative("sensors.fsr.offset", fsr.offset)?;
+        non_negative("sensors.fsr.noise", fsr.noise)?;
+        non_negative("sensors.fsr.time_constant", fsr.time_constant)?;
+        if fsr.adc_bits > 32 {
+            return Err(crate::SimError::config(
+                "sensors.fsr.adc_bits",
+                "must be <= 32",
+            ));
+        }
+        let enc = &self.sensors.encoder;
+        if enc.counts_per_rev == 0 {
+            return Err(crate::SimError::config(
+                "sensors.encoder.counts_per_rev",
+                "must be at least 1",
+            ));
+        }
+        positive("sensors.encoder.velocity_cutoff", enc.velocity_cutoff)?;
+        let c = &self.controller;
+        if let Some(limit) = c.torque_limit {
+            positive("controller.torque_limit", limit)?;
+        }
+        positive("controller.tangential_cutoff", c.tangential_cutoff)?;
+        let servo = |field: &str, s: &ServoConfig| -> Result<(), crate::SimError> {
+            non_negative(&format!("{field}.kp"), s.kp)?;
+            non_negative(&format!("{field}.ki"), s.ki)?;
+            non_negative(&format!("{field}.kd"), s.kd)?;
+            match &s.reference {
+                Some(reference) => reference.check(&format!("{field}.reference")),
+                None => Ok(()),
+            }
+        };
+        for (name, joint) in &self.joints {
+            servo(&format!("joints.{name}.servo"), &joint.servo)?;
+        }
+        match &self.ankle_control {
+            AnkleControl::Stiff(s) => servo("ankle_control", s)?,
+            AnkleControl::Zmp(z) => {
+                z.reference.check("ankle_control.reference")?;
+                if !(z.lean_gain.is_finite() && z.lean_rate_gain.is_finite()) {
+                    return Err(crate::SimError::config(
+                        "ankle_control",
+                        "gains must be finite",
+                    ));
+                }
+            }
+            AnkleControl::Torque { torque } => torque.check("ankle_control.torque")?,
+            AnkleControl::Momentum | AnkleControl::Off => {}
+        }
+        self.k_ref.check("k_ref")?;
+        for (i, d) in self.disturbances.iter().enumerate() {
+            let (start, end, force) = d.window(self.dt);
+            if start.is_nan() || end.is_nan() || end < start || !force.iter().all(|f| f.is_finite())
+            {
+                return Err(crate::SimError::config(
+                    format!("disturbances[{i}]"),
+                    "needs finite forces and an end not before its start",
+                ));
+            }
+        }
+        non_negative("fall.unloaded_force", self.fall.unloaded_force)?;
+        non_negative("fall.unloaded_time", self.fall.unloaded_time)?;
+        positive("fall.pitch_limit", self.fall.pitch_limit)?;
+        Ok(())
+    }
+}
