@@ -169,7 +169,7 @@ pub struct Event {
     pub kind: EventKind,
 }
 
-/// The result of [`Simulation::run`].
+/// The result of [`crate::Simulation::run`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct SimOutput {
     /// One sample per tick.
