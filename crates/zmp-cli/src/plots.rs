@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::exit::Failure;
-use crate::log::Series;
+use zmp_scenario::log::Series;
 
 const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 const COLORS: [RGBColor; 4] = [

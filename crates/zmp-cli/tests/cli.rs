@@ -114,7 +114,7 @@ fn usage_and_configuration_errors_exit_2_and_name_line_and_key() {
         + 1;
     let e = stderr(&o);
     assert!(
-        e.contains(&format!(":{line}:")) && e.contains("substepz"),
+        e.contains(&format!(":{line}:1: `sim.substepz`")) && e.contains("unknown field"),
         "{e}"
     );
 
@@ -124,7 +124,7 @@ fn usage_and_configuration_errors_exit_2_and_name_line_and_key() {
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     let line = text.lines().position(|l| l.starts_with("dt =")).unwrap() + 1;
-    assert!(e.contains("`dt`") && e.contains(&format!(":{line}")), "{e}");
+    assert!(e.contains(&format!(":{line}:6: `sim.dt`")), "{e}");
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! The exception hierarchy: `zmp.ZmpError` and its subclasses `ConfigError`, `ModelError`,
-//! `InputError`, each also a `ValueError`.
+//! `InputError` (each also a `ValueError`), `SimulationError` (also a `RuntimeError`) and
+//! `FileError` (also an `OSError`).
 
-use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
@@ -15,6 +16,10 @@ pub enum Kind {
     Model,
     /// An argument has the wrong shape, type or a value not allowed (`zmp.InputError`).
     Input,
+    /// A simulation could not be built or run (`zmp.SimulationError`).
+    Simulation,
+    /// A file could not be read or written (`zmp.FileError`, also an `OSError`).
+    File,
 }
 
 struct Types {
@@ -22,6 +27,8 @@ struct Types {
     config: Py<PyType>,
     model: Py<PyType>,
     input: Py<PyType>,
+    simulation: Py<PyType>,
+    file: Py<PyType>,
 }
 
 static TYPES: PyOnceLock<Types> = PyOnceLock::new();
@@ -50,10 +57,11 @@ fn types(py: Python<'_>) -> PyResult<&Types> {
             PyTuple::new(py, [exception])?,
             "Base class of every error raised by zmp.",
         )?;
-        let sub = |name: &str, doc: &str| -> PyResult<Py<PyType>> {
-            let bases = PyTuple::new(py, [base.bind(py).clone(), value_error.clone()])?;
+        let sub_of = |also: &Bound<'_, PyType>, name: &str, doc: &str| -> PyResult<Py<PyType>> {
+            let bases = PyTuple::new(py, [base.bind(py).clone(), also.clone()])?;
             make(py, name, bases, doc)
         };
+        let sub = |name: &str, doc: &str| sub_of(&value_error, name, doc);
         Ok(Types {
             config: sub(
                 "ConfigError",
@@ -66,6 +74,16 @@ fn types(py: Python<'_>) -> PyResult<&Types> {
             input: sub(
                 "InputError",
                 "An argument has the wrong shape or type, or a value that is not allowed (NaN).",
+            )?,
+            simulation: sub_of(
+                &py.get_type::<PyRuntimeError>(),
+                "SimulationError",
+                "A simulation could not be built or run (the physics engine refused it).",
+            )?,
+            file: sub_of(
+                &py.get_type::<PyOSError>(),
+                "FileError",
+                "A file (a scenario, a model, a log) could not be read or written.",
             )?,
             base,
         })
@@ -80,6 +98,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ConfigError", t.config.clone_ref(py))?;
     m.add("ModelError", t.model.clone_ref(py))?;
     m.add("InputError", t.input.clone_ref(py))?;
+    m.add("SimulationError", t.simulation.clone_ref(py))?;
+    m.add("FileError", t.file.clone_ref(py))?;
     Ok(())
 }
 
@@ -92,6 +112,8 @@ pub fn err(kind: Kind, message: impl Into<String>) -> PyErr {
                 Kind::Config => &t.config,
                 Kind::Model => &t.model,
                 Kind::Input => &t.input,
+                Kind::Simulation => &t.simulation,
+                Kind::File => &t.file,
             };
             PyErr::from_type(ty.bind(py).clone(), message)
         }
@@ -124,4 +146,15 @@ pub fn config(e: zmp_core::ConfigError) -> PyErr {
 /// `zmp.ModelError` for a model refused by zmp-core.
 pub fn model_error(e: zmp_core::ModelError) -> PyErr {
     model(format!("the leg model is not physical: {e} ({e:?})"))
+}
+
+/// The exception class of each kind of zmp-scenario error, decided here only.
+pub fn scenario(e: zmp_scenario::Error) -> PyErr {
+    let kind = match e.kind() {
+        zmp_scenario::Kind::Config => Kind::Config,
+        zmp_scenario::Kind::Model => Kind::Model,
+        zmp_scenario::Kind::Simulation => Kind::Simulation,
+        zmp_scenario::Kind::Io => Kind::File,
+    };
+    err(kind, e.to_string())
 }

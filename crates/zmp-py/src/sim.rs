@@ -1,53 +1,48 @@
 //! The simulator from Python: `zmp.run_scenario` runs a scenario exactly as `zmp run` does
-//! (zmp-cli's runner, zmp-sim's rapier world, zmp-core's controller), with the interpreter
-//! released, and returns every signal as numpy arrays.
+//! (zmp-scenario's runner, zmp-sim's rapier world, zmp-core's controller), with the
+//! interpreter released, and returns every signal as numpy arrays.
 
 use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
 
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
-use zmp_cli::exit::Failure;
-use zmp_cli::scenario::{self, Loaded};
+use pyo3::types::{PyDict, PyList, PyString};
+use pythonize::{Depythonizer, pythonize};
+use zmp_scenario::{Loaded, Options, Scenario, assets, runner::Unobserved};
 
 use crate::errors::{self, Kind};
 
-fn failure(e: Failure) -> PyErr {
-    match e {
-        Failure::Config(m) => errors::err(Kind::Config, m),
-        other => errors::err(Kind::Input, other.to_string()),
-    }
-}
-
-/// A scenario from a dict (the TOML structure), a TOML text, a path or a built-in name.
-fn load(py: Python<'_>, source: &Bound<'_, PyAny>) -> PyResult<Loaded> {
-    let cwd = std::env::current_dir().unwrap_or_default();
+/// A scenario from a dict (the TOML structure, converted directly: an error names the key
+/// path), a TOML text, a path or a built-in name.
+fn load(source: &Bound<'_, PyAny>) -> PyResult<Loaded> {
+    let cwd = std::env::current_dir().ok();
     if source.is_instance_of::<PyDict>() {
-        let json: String = py
-            .import("json")?
-            .call_method1("dumps", (source,))?
-            .extract()?;
-        let parsed: scenario::Scenario = serde_json::from_str(&json)
-            .map_err(|e| errors::err(Kind::Config, format!("scenario dict: {e}")))?;
-        let text = toml::to_string(&parsed)
-            .map_err(|e| errors::err(Kind::Config, format!("scenario dict: {e}")))?;
-        return scenario::parse(&text, "<dict>", cwd).map_err(failure);
+        let mut de = Depythonizer::from_object(source);
+        let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let at = if path == "." {
+                String::new()
+            } else {
+                format!("`{path}`: ")
+            };
+            errors::err(Kind::Config, format!("<dict>: {at}{}", e.inner()))
+        })?;
+        return Ok(Loaded::from_scenario(scenario, "<dict>", cwd));
     }
     let text: String = match source.extract::<PathBuf>() {
-        Ok(p) => p.to_string_lossy().into_owned(),
-        Err(_) => source.extract()?,
+        Ok(p) if !source.is_instance_of::<PyString>() => p.to_string_lossy().into_owned(),
+        _ => source.extract()?,
     };
-    if text.contains('\n') || text.contains('=') {
-        scenario::parse(&text, "<string>", cwd).map_err(failure)
+    let loaded = if text.contains('\n') || text.contains('=') {
+        zmp_scenario::parse(&text, "<string>", cwd)
     } else {
-        scenario::load(&text).map_err(failure)
-    }
+        zmp_scenario::load(&text)
+    };
+    loaded.map_err(errors::scenario)
 }
 
-fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(v).map_err(|e| errors::err(Kind::Input, e.to_string()))?;
-    py.import("json")?.call_method1("loads", (text,))
+fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    pythonize(py, v).map_err(|e| errors::err(Kind::Input, e.to_string()))
 }
 
 /// Runs a scenario to its end (or its fall) like `zmp run`, paper Sections 3–4 in the rapier
@@ -55,14 +50,15 @@ fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound
 ///
 /// `scenario`: a dict with the TOML structure (`{"scenario": {...}, "expect": {...},
 /// "sim": {...}}`), a TOML text, a path to a `.toml` file, or a built-in name such as
-/// `"momentum-zero"` (see `builtin_scenarios()`). Relative model paths resolve against the
-/// file's directory (built-ins: `scenarios/`; dicts and strings: the working directory).
+/// `"momentum-zero"` (see `builtin_scenarios()`). Models are `builtin:<name>` or paths
+/// relative to the file's directory (dicts and strings: the working directory).
 /// `seed` overrides the scenario's seed; `mcap` writes the same log `zmp run -o` writes.
 ///
 /// Returns a dict: `samples` (column name → `(T,)` float array, SI units: s, rad, rad/s, N,
 /// m, N m s, N m; `status` holds the controller's bits), `events` (list of dicts), `summary`
 /// (the figures `zmp run` prints), `expectations` (verdicts), `fall_time` (s or None) and
-/// `metadata`. Everything in it pickles. Raises `zmp.ConfigError` for a bad scenario.
+/// `metadata`. Everything in it pickles. Raises `zmp.ConfigError` for a bad scenario,
+/// `zmp.ModelError` for a bad model.
 #[pyfunction]
 #[pyo3(signature = (scenario, seed = None, mcap = None))]
 pub fn run_scenario<'py>(
@@ -71,11 +67,14 @@ pub fn run_scenario<'py>(
     seed: Option<u64>,
     mcap: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let loaded = load(py, scenario)?;
-    let stop = AtomicBool::new(false);
+    let loaded = load(scenario)?;
+    let options = Options {
+        seed,
+        mcap: mcap.as_deref(),
+    };
     let outcome = py
-        .detach(|| zmp_cli::run::run(&loaded, seed, mcap.as_deref(), false, &stop))
-        .map_err(failure)?;
+        .detach(|| zmp_scenario::run(&loaded, &options, &mut Unobserved))
+        .map_err(errors::scenario)?;
     let samples = PyDict::new(py);
     let rows: Vec<Vec<f64>> = outcome.output.samples.iter().map(|s| s.values()).collect();
     for (i, name) in zmp_sim::Sample::COLUMNS.iter().enumerate() {
@@ -87,11 +86,11 @@ pub fn run_scenario<'py>(
     }
     let out = PyDict::new(py);
     out.set_item("samples", samples)?;
-    out.set_item("events", json_to_py(py, &outcome.output.events)?)?;
-    out.set_item("summary", json_to_py(py, &outcome.summary)?)?;
-    out.set_item("expectations", json_to_py(py, &outcome.verdicts)?)?;
+    out.set_item("events", to_py(py, &outcome.output.events)?)?;
+    out.set_item("summary", to_py(py, &outcome.summary)?)?;
+    out.set_item("expectations", to_py(py, &outcome.verdicts)?)?;
     out.set_item("fall_time", outcome.output.fall_time)?;
-    out.set_item("metadata", json_to_py(py, &outcome.metadata)?)?;
+    out.set_item("metadata", to_py(py, &outcome.metadata)?)?;
     Ok(out)
 }
 
@@ -99,11 +98,11 @@ pub fn run_scenario<'py>(
 #[pyfunction]
 pub fn builtin_scenarios(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     let list = PyList::empty(py);
-    for (name, text) in scenario::BUILTIN {
-        let description = scenario::parse(text, name, scenario::builtin_dir())
+    for asset in assets::SCENARIOS {
+        let description = zmp_scenario::parse(asset.text, asset.name, None)
             .map(|l| l.scenario.scenario.description)
             .unwrap_or_default();
-        list.append((name, description))?;
+        list.append((asset.name, description))?;
     }
     Ok(list)
 }

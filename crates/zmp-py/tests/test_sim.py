@@ -21,7 +21,7 @@ description = "a short leg run for the Python tests"
 fell = false
 
 [sim]
-model = "{ROOT / 'models' / 'leg.urdf'}"
+model = "builtin:leg"
 duration = 0.25
 seed = 11
 
@@ -70,7 +70,7 @@ def test_dict_text_and_path_give_the_same_samples(scenario_file):
         "scenario": {"name": "py-short", "description": "a short leg run for the Python tests"},
         "expect": {"fell": False},
         "sim": {
-            "model": str(ROOT / "models" / "leg.urdf"),
+            "model": "builtin:leg",
             "duration": 0.25,
             "seed": 11,
             "knee_servo": {
@@ -107,6 +107,26 @@ def test_bad_scenarios_raise_config_error():
         zmp.run_scenario(SCENARIO.replace("seed = 11", "seed = 11\ndt = -1.0"))
     with pytest.raises(zmp.ConfigError, match="not a built-in"):
         zmp.run_scenario("no-such-scenario")
+    with pytest.raises(zmp.ConfigError, match="not a built-in model"):
+        zmp.run_scenario(SCENARIO.replace("builtin:leg", "builtin:nope"))
+    with pytest.raises(zmp.ModelError, match="nope.urdf"):
+        zmp.run_scenario(SCENARIO.replace("builtin:leg", "/nonexistent/nope.urdf"))
+
+
+def test_dict_errors_name_the_key_path():
+    """A dict is converted directly, not through JSON and TOML text: the error names the key
+    path, not a line of a text the user never wrote."""
+    base = {"scenario": {"name": "d"}, "sim": {"model": "builtin:leg", "duration": 0.01}}
+    bad_type = {**base, "sim": {**base["sim"], "controller": {"gain": "ten"}}}
+    with pytest.raises(zmp.ConfigError, match=r"`sim\.controller\.gain`") as e:
+        zmp.run_scenario(bad_type)
+    assert "line" not in str(e.value)
+    unknown = {**base, "sim": {**base["sim"], "controller": {"gian": 10.0}}}
+    with pytest.raises(zmp.ConfigError, match=r"sim\.controller.*gian"):
+        zmp.run_scenario(unknown)
+    out_of_range = {**base, "sim": {**base["sim"], "dt": -1.0}}
+    with pytest.raises(zmp.ConfigError, match=r"`sim\.dt`"):
+        zmp.run_scenario(out_of_range)
 
 
 def test_results_pickle():

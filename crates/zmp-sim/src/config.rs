@@ -490,9 +490,10 @@ pub struct InitialState {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimConfig {
-    /// The URDF model; a relative path is resolved against the base directory given to
+    /// The URDF model: a built-in one (`builtin:leg`, `builtin:pendulum`, see
+    /// [`crate::builtin`]) or a path, resolved against the base directory given to
     /// [`crate::Simulation::with_base_dir`] (the current directory for `new`). Default
-    /// `models/leg.urdf`.
+    /// `builtin:leg`.
     pub model: PathBuf,
     /// Physics step and control period, s. Default 0.001 (1 kHz).
     pub dt: f64,
@@ -535,7 +536,7 @@ pub struct SimConfig {
 impl Default for SimConfig {
     fn default() -> Self {
         Self {
-            model: PathBuf::from("models/leg.urdf"),
+            model: PathBuf::from("builtin:leg"),
             dt: 0.001,
             substeps: 4,
             duration: 5.0,

@@ -35,6 +35,7 @@
 //! # Ok::<(), zmp_sim::SimError>(())
 //! ```
 
+pub mod builtin;
 pub mod config;
 mod error;
 pub mod model;
@@ -42,6 +43,7 @@ pub mod sensors;
 mod sim;
 mod world;
 
+pub use builtin::ResolvedModel;
 pub use config::{
     AnkleControl, ControllerParams, Disturbance, EncoderConfig, FallConfig, FsrConfig,
     GroundConfig, InitialState, JointConfig, MotorConfig, SensorConfig, ServoConfig, SimConfig,

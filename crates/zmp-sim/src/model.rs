@@ -91,19 +91,10 @@ fn is_zero_rpy(pose: &urdf_rs::Pose) -> bool {
 }
 
 impl RobotModel {
-    /// Loads a model from a URDF file.
+    /// Loads a model from a URDF file, or a built-in one (`builtin:leg`, see
+    /// [`crate::builtin`]); a relative path is relative to the working directory.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
-        let path = path.as_ref();
-        if !path.is_file() {
-            return Err(SimError::ModelNotFound {
-                path: path.to_path_buf(),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| SimError::Urdf {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        Self::from_urdf_str(&text, path)
+        crate::builtin::resolve(path.as_ref(), Some(Path::new(""))).map(|r| r.model)
     }
 
     /// Parses a model from URDF text; `path` only names it in errors.

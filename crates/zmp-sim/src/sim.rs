@@ -440,13 +440,8 @@ impl Simulation {
     /// of the scenario file).
     pub fn with_base_dir(config: SimConfig, base: &Path) -> Result<Self, SimError> {
         config.validate()?;
-        let path = if config.model.is_absolute() {
-            config.model.clone()
-        } else {
-            base.join(&config.model)
-        };
-        let model = RobotModel::load(&path)?;
-        Self::from_model(config, model)
+        let resolved = crate::builtin::resolve(&config.model, Some(base))?;
+        Self::from_model(config, resolved.model)
     }
 
     /// Builds a simulation of an already loaded model (`config.model` is not read).

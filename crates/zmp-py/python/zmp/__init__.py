@@ -21,7 +21,8 @@ z = -h. SI units throughout.
 - ``run_scenario``: a TOML scenario (dict, text, path or built-in name) in the rapier
   simulation exactly as ``zmp run`` runs it; every signal back as numpy arrays.
 - ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
-  ``ModelError``, ``InputError`` (each also a ``ValueError``).
+  ``ModelError``, ``InputError`` (each also a ``ValueError``), ``SimulationError`` (also a
+  ``RuntimeError``) and ``FileError`` (also an ``OSError``).
 """
 
 from __future__ import annotations
@@ -32,11 +33,13 @@ from . import _zmp
 from ._zmp import (
     DETACH_THRESHOLD,
     ConfigError,
+    FileError,
     FixedFootRig,
     InputError,
     Leg,
     ModelError,
     MomentumController,
+    SimulationError,
     StepResult,
     ZmpError,
     __version__,
@@ -61,11 +64,13 @@ torque is the safe zero. ``Status(result.status)`` decodes a StepResult."""
 __all__ = [
     "DETACH_THRESHOLD",
     "ConfigError",
+    "FileError",
     "FixedFootRig",
     "InputError",
     "Leg",
     "ModelError",
     "MomentumController",
+    "SimulationError",
     "Status",
     "StepResult",
     "ZmpError",

@@ -28,6 +28,12 @@ class ModelError(ZmpError, ValueError):
 class InputError(ZmpError, ValueError):
     """An argument has the wrong shape or type, or a value not allowed (NaN)."""
 
+class SimulationError(ZmpError, RuntimeError):
+    """A simulation could not be built or run (the physics engine refused it)."""
+
+class FileError(ZmpError, OSError):
+    """A file (a scenario, a model, a log) could not be read or written."""
+
 class Leg:
     """A planar leg: the foot (link 0) and 1 to 6 links on revolute joints about +y
     (joint 0 = ankle); origin at the ankle, sole at z = -h. ``Leg(foot, links, gravity)``
@@ -229,7 +235,9 @@ def run_scenario(
     in the rapier simulation exactly as ``zmp run`` does (paper Sections 3-4), the interpreter
     released. Returns ``{"samples": {column: (T,) array}, "events": [...], "summary": {...},
     "expectations": [...], "fall_time": float | None, "metadata": {...}}``; SI units. ``mcap``
-    writes the log ``zmp run -o`` writes. Raises ConfigError for a bad scenario."""
+    writes the log ``zmp run -o`` writes. Raises ConfigError for a bad scenario (a dict's error
+    names the key path, e.g. ``sim.controller.gain``), ModelError for a bad model, FileError
+    when a file cannot be read or written."""
     ...
 
 def builtin_scenarios() -> List[Tuple[str, str]]:

@@ -7,9 +7,10 @@ use std::{collections::BTreeMap, fs::File, io::BufWriter, path::Path};
 
 use serde_json::{Map, Value, json};
 use zmp_core::Status;
-use zmp_sim::{Event, RobotModel, Sample};
+use zmp_sim::{Event, Sample};
 
-use crate::exit::Failure;
+use crate::error::{Error, Result};
+use zmp_sim::ResolvedModel;
 
 type Field = (&'static str, fn(&Sample) -> f64);
 
@@ -135,25 +136,27 @@ pub struct Log {
     events: u16,
     tf: u16,
     sequence: u32,
+    /// The file, for errors.
+    path: std::path::PathBuf,
     /// `(parent, child, joint origin)` of each joint, and the foot's link name.
     frames: Vec<(String, String, [f64; 3])>,
     foot: String,
-}
-
-fn err(e: mcap::McapError) -> Failure {
-    Failure::Runtime(format!("MCAP: {e}"))
 }
 
 impl Log {
     /// Creates the file and writes schemas, channels, attachments and metadata.
     pub fn create(
         path: &Path,
-        model: &RobotModel,
+        resolved: &ResolvedModel,
         scenario_text: &str,
         metadata: BTreeMap<String, String>,
-    ) -> Result<Self, Failure> {
-        let file =
-            File::create(path).map_err(|e| Failure::Runtime(format!("{}: {e}", path.display())))?;
+    ) -> Result<Self> {
+        let model = &resolved.model;
+        let err = |e: mcap::McapError| Error::Log {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
+        let file = File::create(path).map_err(|e| Error::io(path, e))?;
         let mut w = mcap::Writer::new(BufWriter::new(file)).map_err(err)?;
         let none = BTreeMap::new();
         let mut channels = Vec::new();
@@ -200,15 +203,11 @@ impl Log {
             .add_channel(schema, TF_TOPIC, "json", &none)
             .map_err(err)?;
 
-        let urdf = std::fs::read(&model.path).unwrap_or_default();
         for (name, media, data) in [
             (
-                model
-                    .path
-                    .file_name()
-                    .map_or("model.urdf".into(), |n| n.to_string_lossy().into_owned()),
+                resolved.file_name.clone(),
                 "application/xml",
-                urdf,
+                resolved.urdf.as_bytes().to_vec(),
             ),
             (
                 "scenario.toml".to_owned(),
@@ -252,12 +251,20 @@ impl Log {
             events,
             tf,
             sequence: 0,
+            path: path.to_path_buf(),
             frames,
             foot,
         })
     }
 
-    fn write(&mut self, channel: u16, time: f64, value: &Value) -> Result<(), Failure> {
+    fn err(&self, e: mcap::McapError) -> Error {
+        Error::Log {
+            path: self.path.clone(),
+            message: e.to_string(),
+        }
+    }
+
+    fn write(&mut self, channel: u16, time: f64, value: &Value) -> Result<()> {
         self.sequence += 1;
         let header = mcap::records::MessageHeader {
             channel_id: channel,
@@ -267,11 +274,11 @@ impl Log {
         };
         self.writer
             .write_to_known_channel(&header, value.to_string().as_bytes())
-            .map_err(err)
+            .map_err(|e| self.err(e))
     }
 
     /// Writes one tick: every numeric channel, the status and the frame transforms.
-    pub fn sample(&mut self, s: &Sample) -> Result<(), Failure> {
+    pub fn sample(&mut self, s: &Sample) -> Result<()> {
         for ((_, fields), channel) in TOPICS.iter().zip(self.channels.clone()) {
             let msg: Map<String, Value> = fields
                 .iter()
@@ -291,8 +298,8 @@ impl Log {
     }
 
     /// Writes an event.
-    pub fn event(&mut self, e: &Event) -> Result<(), Failure> {
-        let mut v = serde_json::to_value(e).map_err(|e| Failure::Runtime(e.to_string()))?;
+    pub fn event(&mut self, e: &Event) -> Result<()> {
+        let mut v = serde_json::to_value(e).unwrap_or(Value::Null);
         if let Value::Object(m) = &mut v {
             m.insert("time".into(), json!(e.time));
         }
@@ -322,8 +329,9 @@ impl Log {
     }
 
     /// Finishes the file (summary, indexes).
-    pub fn finish(mut self) -> Result<(), Failure> {
-        self.writer.finish().map(drop).map_err(err)
+    pub fn finish(mut self) -> Result<()> {
+        let done = self.writer.finish();
+        done.map(drop).map_err(|e| self.err(e))
     }
 }
 
@@ -378,11 +386,11 @@ impl Series {
     }
 
     /// Reads a log written by [`Log`].
-    pub fn read(path: &Path) -> Result<Self, Failure> {
-        let bytes =
-            std::fs::read(path).map_err(|e| Failure::Config(format!("{}: {e}", path.display())))?;
-        let bad = |e: mcap::McapError| {
-            Failure::Config(format!("{}: not a readable MCAP file: {e}", path.display()))
+    pub fn read(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let bad = |e: mcap::McapError| Error::Log {
+            path: path.to_path_buf(),
+            message: format!("not a readable MCAP file: {e}"),
         };
         let mut columns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         let mut time = Vec::new();

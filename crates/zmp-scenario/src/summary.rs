@@ -4,8 +4,6 @@ use serde::Serialize;
 use zmp_core::{Sole, Status};
 use zmp_sim::{EventKind, Sample};
 
-use crate::scenario::Expectations;
-
 /// What a run showed. `None` where a figure does not apply (e.g. no `K_ref` step to fit).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Summary {
@@ -37,17 +35,6 @@ pub struct Summary {
     pub fell: bool,
     /// When it fell, s.
     pub fall_time: Option<f64>,
-}
-
-/// One expectation's verdict.
-#[derive(Clone, Debug, Serialize)]
-pub struct Verdict {
-    /// The expectation's key in `[expect]`.
-    pub key: &'static str,
-    /// Whether it held.
-    pub ok: bool,
-    /// `measured <op> bound`, human readable.
-    pub detail: String,
 }
 
 impl Summary {
@@ -108,61 +95,6 @@ impl Summary {
             fell: fall_time.is_some(),
             fall_time,
         }
-    }
-
-    /// Checks the scenario's expectations against this summary.
-    pub fn check(&self, e: &Expectations) -> Vec<Verdict> {
-        let mut out = Vec::new();
-        let mut max = |key, value: f64, bound: Option<f64>| {
-            if let Some(b) = bound {
-                out.push(Verdict {
-                    key,
-                    ok: value <= b,
-                    detail: format!("{value:.4e} <= {b:.4e}"),
-                });
-            }
-        };
-        max("max_abs_k_error", self.max_abs_k_error, e.max_abs_k_error);
-        max(
-            "max_steady_state_error",
-            self.steady_state_error.abs(),
-            e.max_steady_state_error,
-        );
-        max("max_rms_zmp_error", self.rms_zmp_error, e.max_rms_zmp_error);
-        if let Some(b) = e.max_rate_error {
-            let rel = self.fitted_rate.map(|r| (r / self.gain - 1.0).abs());
-            out.push(Verdict {
-                key: "max_rate_error",
-                ok: rel.is_some_and(|r| r <= b),
-                detail: rel.map_or("no K_ref step to fit".into(), |r| {
-                    format!("{r:.4} <= {b:.4}")
-                }),
-            });
-        }
-        if let Some(b) = e.min_edge_distance {
-            let v = self.min_edge_distance;
-            out.push(Verdict {
-                key: "min_edge_distance",
-                ok: v >= b,
-                detail: format!("{v:.4e} >= {b:.4e}"),
-            });
-        }
-        if let Some(b) = e.min_taps_survived {
-            let v = self.taps_survived;
-            out.push(Verdict {
-                key: "min_taps_survived",
-                ok: v >= b,
-                detail: format!("{v} >= {b}"),
-            });
-        }
-        if let Some(b) = e.fell {
-            out.push(Verdict {
-                key: "fell",
-                ok: self.fell == b,
-                detail: format!("{} == {b}", self.fell),
-            });
-        }
-        out
     }
 
     /// The summary as `(label, value)` rows for the table.

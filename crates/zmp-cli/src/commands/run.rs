@@ -1,0 +1,129 @@
+//! `zmp run`: one scenario into an MCAP log, plots and a summary, with a progress bar and
+//! Ctrl-C stopping the run (the log is finished either way).
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use zmp_scenario::log::Series;
+use zmp_scenario::{Flow, Loaded, Observer, Options, Outcome, Tick, assets};
+
+use crate::cli::RunArgs;
+use crate::exit::Failure;
+use crate::plots;
+
+/// A progress bar (on a terminal) and the Ctrl-C flag.
+struct Progress {
+    bar: ProgressBar,
+    stop: Arc<AtomicBool>,
+}
+
+impl Observer for Progress {
+    fn start(&mut self, total: u64) {
+        self.bar.set_length(total);
+    }
+
+    fn tick(&mut self, tick: &Tick<'_>) -> Flow {
+        self.bar.set_position(tick.done);
+        if self.stop.load(Ordering::Relaxed) {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    }
+}
+
+/// Runs the scenario of `args`.
+pub fn run(args: RunArgs) -> Result<(), Failure> {
+    let name = args
+        .scenario
+        .unwrap_or_else(|| assets::DEFAULT_SCENARIO.to_owned());
+    let loaded = zmp_scenario::load(&name)?;
+    let stem = loaded.scenario.scenario.name.clone();
+    let mcap = args
+        .output
+        .unwrap_or_else(|| PathBuf::from(format!("out/{stem}.mcap")));
+    if let Some(dir) = mcap.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    // A second handler cannot be installed in one process; ignoring that is safe.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(0)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ticks ({eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(stem.clone());
+    let mut progress = Progress { bar, stop };
+    let options = Options {
+        seed: args.seed,
+        mcap: Some(&mcap),
+    };
+    let outcome = zmp_scenario::run(&loaded, &options, &mut progress)?;
+    progress.bar.finish_and_clear();
+    let mut plot_files = Vec::new();
+    if !args.no_plots {
+        let dir = args
+            .plots
+            .unwrap_or_else(|| PathBuf::from(format!("out/{stem}-plots")));
+        let series = Series::from_samples(
+            &outcome.output.samples,
+            &outcome.output.events,
+            outcome.metadata.clone(),
+        );
+        plot_files = plots::write_all(&series, &dir)?;
+    }
+    print_outcome(&loaded, &outcome, &mcap, &plot_files, args.json);
+    if outcome.interrupted {
+        return Err(Failure::Runtime(
+            "interrupted: the log holds the run up to the stop".into(),
+        ));
+    }
+    let failed = outcome.verdicts.iter().filter(|v| !v.ok).count();
+    if failed > 0 {
+        return Err(Failure::Expectations(failed));
+    }
+    Ok(())
+}
+
+fn print_outcome(loaded: &Loaded, o: &Outcome, mcap: &Path, plots: &[PathBuf], json: bool) {
+    if json {
+        let v = serde_json::json!({
+            "scenario": loaded.scenario.scenario.name,
+            "summary": o.summary,
+            "expectations": o.verdicts,
+            "log": mcap,
+            "plots": plots,
+            "interrupted": o.interrupted,
+        });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return;
+    }
+    println!(
+        "scenario: {} — {}",
+        loaded.scenario.scenario.name, loaded.scenario.scenario.description
+    );
+    for (label, value) in o.summary.rows() {
+        println!("  {label:<32} {value}");
+    }
+    for v in &o.verdicts {
+        println!(
+            "  expect {:<25} {} ({})",
+            v.key,
+            if v.ok { "ok" } else { "FAILED" },
+            v.detail
+        );
+    }
+    println!("log: {}", mcap.display());
+    if let Some(dir) = plots.first().and_then(|p| p.parent()) {
+        println!("plots: {}", dir.display());
+    }
+}

@@ -1,0 +1,59 @@
+//! `zmp sweep`: the combinations of `zmp_scenario::sweep::plan`, run in parallel with rayon,
+//! one row each.
+
+use rayon::prelude::*;
+use serde_json::{Map, Value};
+use zmp_scenario::sweep::{self, Setting};
+use zmp_scenario::{Options, runner::Unobserved};
+
+use crate::cli::{Format, SweepArgs};
+use crate::exit::Failure;
+
+/// Runs the sweep and writes one row per combination.
+pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
+    let base = zmp_scenario::load(&args.scenario)?;
+    let settings: Vec<Setting> = args
+        .set
+        .iter()
+        .map(|s| sweep::parse_setting(s))
+        .collect::<Result<_, _>>()?;
+    let combinations = sweep::plan(&base, &settings)?;
+    let rows: Vec<Result<Map<String, Value>, Failure>> = combinations
+        .par_iter()
+        .map(|c| {
+            let o = zmp_scenario::run(&c.scenario, &Options::default(), &mut Unobserved)?;
+            Ok(sweep::row(c, &o))
+        })
+        .collect();
+    let rows: Vec<Map<String, Value>> = rows.into_iter().collect::<Result<_, _>>()?;
+    let text = match args.format {
+        Format::Json => serde_json::to_string_pretty(&rows).unwrap_or_default(),
+        Format::Csv => {
+            // The swept keys first, in the order given, then the figures.
+            let swept: Vec<String> = settings.iter().map(|s| s.key.clone()).collect();
+            let rest: Vec<String> = rows
+                .first()
+                .map(|r| r.keys().filter(|k| !swept.contains(k)).cloned().collect())
+                .unwrap_or_default();
+            let header: Vec<String> = swept.into_iter().chain(rest).collect();
+            let mut out = header.join(",") + "\n";
+            for r in &rows {
+                let cells: Vec<String> = header
+                    .iter()
+                    .map(|k| match r.get(k) {
+                        Some(Value::String(s)) => s.clone(),
+                        Some(Value::Null) | None => String::new(),
+                        Some(v) => v.to_string(),
+                    })
+                    .collect();
+                out += &(cells.join(",") + "\n");
+            }
+            out
+        }
+    };
+    match &args.output {
+        Some(p) => std::fs::write(p, text)?,
+        None => print!("{text}"),
+    }
+    Ok(())
+}

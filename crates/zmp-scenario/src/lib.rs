@@ -1,0 +1,26 @@
+//! # zmp-scenario
+//!
+//! The experiments of the zmp toolkit as data: a scenario (strict TOML, or built in memory)
+//! names a robot model and configures zmp-sim's simulation; [`runner::run`] runs it tick by
+//! tick under an [`runner::Observer`], writes the MCAP log as it goes ([`log`]), and ends
+//! with a [`summary::Summary`] and the verdicts of the scenario's [`expect::Expectations`].
+//! [`sweep`] builds the combinations of a parameter sweep and their rows.
+//!
+//! The built-in scenarios and models ([`assets`]) are compiled in: an installed copy needs no
+//! file of the source tree. Every failure is one [`Error`] with a [`Kind`]; front ends map
+//! kinds to their own vocabulary (exit codes, exception classes). This crate knows nothing of
+//! command lines, progress bars or plots. See `docs/ARCHITECTURE.md` in the repository.
+
+pub mod assets;
+mod error;
+pub mod expect;
+pub mod log;
+pub mod runner;
+pub mod scenario;
+pub mod summary;
+pub mod sweep;
+
+pub use error::{Error, Kind, Location, Result};
+pub use runner::{Flow, Observer, Options, Outcome, Tick, run};
+pub use scenario::{Loaded, Scenario, load, parse};
+pub use zmp_sim::ResolvedModel;

@@ -1,0 +1,247 @@
+//! Scenario files: a `[scenario]` header, optional `[expect]`ations and the `[sim]`
+//! configuration of zmp-sim, parsed strictly: unknown keys are errors, and every error names
+//! the line, column and key, taken from the TOML parser's spans.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use toml::de::{DeTable, DeValue};
+use zmp_sim::{ResolvedModel, SimConfig, SimError, Simulation};
+
+use crate::assets::{self, BUILTIN_PREFIX};
+use crate::error::{Error, Location, Result};
+use crate::expect::Expectations;
+
+/// The `[scenario]` header.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Header {
+    /// Short name, e.g. `momentum-zero`.
+    pub name: String,
+    /// One line: what the scenario reproduces.
+    #[serde(default)]
+    pub description: String,
+}
+
+/// A whole scenario document.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name and description.
+    pub scenario: Header,
+    /// Checks at the end.
+    #[serde(default)]
+    pub expect: Expectations,
+    /// The simulation.
+    #[serde(default)]
+    pub sim: SimConfig,
+}
+
+/// A scenario with where it came from.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The parsed scenario.
+    pub scenario: Scenario,
+    /// The TOML text (attached to the MCAP log; for a scenario built in memory, its
+    /// serialisation).
+    pub text: String,
+    /// The directory a relative model path resolves against (`None` for built-ins, whose
+    /// models must be `builtin:`).
+    pub base_dir: Option<PathBuf>,
+    /// Where it came from: a path as given, `builtin:<name>`, `<string>` or `<dict>`.
+    pub origin: String,
+    /// Whether `text` is the source the user wrote (so error locations refer to it).
+    has_source: bool,
+}
+
+/// Loads a scenario by path, or by built-in name if no such file exists.
+pub fn load(arg: &str) -> Result<Loaded> {
+    let path = Path::new(arg);
+    if path.exists() {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        return parse(&text, arg, Some(base_dir));
+    }
+    match assets::scenario(arg) {
+        Some(asset) => parse(asset.text, &format!("{BUILTIN_PREFIX}{}", asset.name), None),
+        None => Err(Error::config(
+            arg,
+            "no such file, and not a built-in scenario (see `zmp list`)",
+        )),
+    }
+}
+
+/// Parses scenario text; `origin` names it in errors; relative model paths resolve against
+/// `base_dir` (`None`: only `builtin:` models are allowed).
+pub fn parse(text: &str, origin: &str, base_dir: Option<PathBuf>) -> Result<Loaded> {
+    let scenario: Scenario = toml::from_str(text).map_err(|e| Error::Config {
+        origin: origin.to_owned(),
+        at: e
+            .span()
+            .map(|s| locate(text, s.start, key_at(text, s.start))),
+        message: e.message().trim_end().to_owned(),
+    })?;
+    Ok(Loaded {
+        scenario,
+        text: text.to_owned(),
+        base_dir,
+        origin: origin.to_owned(),
+        has_source: true,
+    })
+}
+
+impl Loaded {
+    /// A scenario built in memory (e.g. converted from a Python dict): errors name keys,
+    /// not lines.
+    pub fn from_scenario(scenario: Scenario, origin: &str, base_dir: Option<PathBuf>) -> Self {
+        let text = toml::to_string(&scenario).unwrap_or_default();
+        Self {
+            scenario,
+            text,
+            base_dir,
+            origin: origin.to_owned(),
+            has_source: false,
+        }
+    }
+
+    /// A configuration error about the dotted key `key` (`sim.controller.gain`), located in
+    /// the source text when there is one.
+    pub fn key_error(&self, key: &str, message: impl Into<String>) -> Error {
+        let at = if self.has_source {
+            span_of_key(&self.text, key).map(|start| {
+                let mut at = locate(&self.text, start, None);
+                at.key = Some(key.to_owned());
+                at
+            })
+        } else {
+            None
+        };
+        let message = message.into();
+        Error::Config {
+            origin: self.origin.clone(),
+            at: at.clone(),
+            message: if at.is_some() {
+                message
+            } else {
+                format!("`{key}`: {message}")
+            },
+        }
+    }
+
+    /// Resolves and loads `sim.model`: `builtin:<name>`, or a path relative to the
+    /// scenario's file.
+    pub fn model(&self) -> Result<ResolvedModel> {
+        zmp_sim::builtin::resolve(&self.scenario.sim.model, self.base_dir.as_deref())
+            .map_err(|e| self.sim_error(e))
+    }
+
+    /// Builds the simulation of `model`, turning a configuration error into one that names
+    /// the key and its place in the text.
+    pub fn simulation(&self, model: &ResolvedModel) -> Result<Simulation> {
+        Simulation::from_model(self.scenario.sim.clone(), model.model.clone())
+            .map_err(|e| self.sim_error(e))
+    }
+
+    /// Maps a simulator error to this library's kinds.
+    fn sim_error(&self, e: SimError) -> Error {
+        match e {
+            SimError::Config { field, reason } => {
+                self.key_error(&format!("sim.{}", dotted(&field)), reason)
+            }
+            SimError::MissingJoint { .. } | SimError::MissingPoint { .. } => {
+                self.key_error("sim", e.to_string())
+            }
+            SimError::Controller(_) => self.key_error("sim.controller", e.to_string()),
+            SimError::Physics(_) => Error::Simulation {
+                origin: self.origin.clone(),
+                source: e,
+            },
+            other => Error::Model {
+                origin: self.origin.clone(),
+                source: other,
+            },
+        }
+    }
+}
+
+/// `disturbances[1].force` → `disturbances.1.force`.
+fn dotted(field: &str) -> String {
+    field.replace('[', ".").replace(']', "")
+}
+
+/// 1-based line and column (in characters) of a byte offset, with an optional key.
+fn locate(text: &str, offset: usize, key: Option<String>) -> Location {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() + 1;
+    Location { line, column, key }
+}
+
+/// The byte offset of the value (or table) of the dotted key `key` in TOML `text`, from the
+/// parser's spans; `None` if the key is not written in the text (a default).
+fn span_of_key(text: &str, key: &str) -> Option<usize> {
+    let root = DeTable::parse(text).ok()?;
+    let mut span = root.span();
+    let mut node: Option<&DeValue<'_>> = None;
+    let mut table = Some(root.get_ref());
+    for part in key.split('.') {
+        let next = match (table, node) {
+            (Some(t), _) => t.get(part),
+            (None, Some(DeValue::Array(a))) => part.parse::<usize>().ok().and_then(|i| a.get(i)),
+            _ => None,
+        };
+        let Some(next) = next else {
+            // The deepest key that is written is the best place to point at.
+            break;
+        };
+        span = next.span();
+        node = Some(next.get_ref());
+        table = next.get_ref().as_table();
+    }
+    (span.start > 0 || key.is_empty()).then_some(span.start)
+}
+
+/// The dotted path of the innermost key whose name or value contains byte `offset` (a
+/// depth-first search of the whole document: a `[table]` header's span does not cover its
+/// entries).
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    /// A child of a table or array: its key, the key's span (tables only), its value.
+    type Child<'a, 'i> = (
+        String,
+        Option<std::ops::Range<usize>>,
+        &'a toml::Spanned<DeValue<'i>>,
+    );
+    fn walk(value: &DeValue<'_>, offset: usize, path: &mut Vec<String>, best: &mut Vec<String>) {
+        let children: Vec<Child<'_, '_>> = match value {
+            DeValue::Table(t) => t
+                .iter()
+                .map(|(k, v)| (k.get_ref().to_string(), Some(k.span()), v))
+                .collect(),
+            DeValue::Array(a) => a
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (i.to_string(), None, v))
+                .collect(),
+            _ => return,
+        };
+        for (k, key_span, v) in children {
+            path.push(k);
+            let hit = key_span.is_some_and(|s| s.contains(&offset)) || v.span().contains(&offset);
+            if hit && path.len() > best.len() {
+                best.clone_from(path);
+            }
+            walk(v.get_ref(), offset, path, best);
+            path.pop();
+        }
+    }
+    let (root, _) = DeTable::parse_recoverable(text);
+    let root = DeValue::Table(root.into_inner());
+    let (mut path, mut best) = (Vec::new(), Vec::new());
+    walk(&root, offset, &mut path, &mut best);
+    (!best.is_empty()).then(|| best.join("."))
+}

@@ -1,0 +1,114 @@
+//! The robot models compiled into the simulator (`models/*.urdf` of this crate, linked from
+//! the workspace's top-level `models/`), and the resolution of a model reference: a
+//! built-in name `builtin:<name>`, or a URDF path relative to a base directory (the folder
+//! of the scenario that names it).
+
+use std::borrow::Cow;
+use std::path::{Path, PathBuf};
+
+use crate::SimError;
+use crate::model::RobotModel;
+
+/// The prefix of a built-in model reference.
+pub const PREFIX: &str = "builtin:";
+
+/// A URDF compiled into the simulator.
+#[derive(Clone, Copy, Debug)]
+pub struct BuiltinModel {
+    /// The name it is referred to by (`leg` in `builtin:leg`).
+    pub name: &'static str,
+    /// Its file name in the source tree (`leg.urdf`).
+    pub file_name: &'static str,
+    /// The URDF text.
+    pub urdf: &'static str,
+}
+
+macro_rules! builtin {
+    ($name:literal) => {
+        BuiltinModel {
+            name: $name,
+            file_name: concat!($name, ".urdf"),
+            urdf: include_str!(concat!("../models/", $name, ".urdf")),
+        }
+    };
+}
+
+/// The built-in models: the paper's desktop leg (Fig. 8) and pendulum rig (Fig. 3).
+pub const MODELS: &[BuiltinModel] = &[builtin!("leg"), builtin!("pendulum")];
+
+/// The built-in model of `builtin:<name>`, if `reference` is one.
+pub fn find(reference: &str) -> Option<&'static BuiltinModel> {
+    let name = reference.strip_prefix(PREFIX)?;
+    MODELS.iter().find(|m| m.name == name)
+}
+
+/// Every built-in reference, comma-separated (for messages).
+pub fn names() -> String {
+    MODELS
+        .iter()
+        .map(|m| format!("{PREFIX}{}", m.name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A model with the text it was loaded from and how to name it.
+#[derive(Clone, Debug)]
+pub struct ResolvedModel {
+    /// The model.
+    pub model: RobotModel,
+    /// The URDF text (for attaching to logs).
+    pub urdf: Cow<'static, str>,
+    /// The URDF's file name (`leg.urdf`).
+    pub file_name: String,
+    /// The reference as written (`builtin:leg`, or the path relative to the base): never
+    /// made absolute, so it names the model the same way on every machine.
+    pub reference: String,
+}
+
+/// Resolves `reference`: `builtin:<name>`, an absolute path, or a path relative to `base`
+/// (`None`: only built-in models and absolute paths are allowed).
+pub fn resolve(reference: &Path, base: Option<&Path>) -> Result<ResolvedModel, SimError> {
+    let text = reference.to_string_lossy();
+    if text.starts_with(PREFIX) {
+        let m = find(&text).ok_or_else(|| SimError::Config {
+            field: "model".into(),
+            reason: format!("is not a built-in model (there are: {})", names()),
+        })?;
+        return Ok(ResolvedModel {
+            model: RobotModel::from_urdf_str(m.urdf, reference)?,
+            urdf: Cow::Borrowed(m.urdf),
+            file_name: m.file_name.to_owned(),
+            reference: text.into_owned(),
+        });
+    }
+    let path: PathBuf = match base {
+        _ if reference.is_absolute() => reference.to_path_buf(),
+        Some(base) => base.join(reference),
+        None => {
+            return Err(SimError::Config {
+                field: "model".into(),
+                reason: format!(
+                    "`{text}` is a relative path with nothing to resolve it against: use a \
+                     built-in model ({}) or an absolute path",
+                    names()
+                ),
+            });
+        }
+    };
+    if !path.is_file() {
+        return Err(SimError::ModelNotFound { path });
+    }
+    let urdf = std::fs::read_to_string(&path).map_err(|e| SimError::Urdf {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    let model = RobotModel::from_urdf_str(&urdf, reference)?;
+    Ok(ResolvedModel {
+        model,
+        urdf: Cow::Owned(urdf),
+        file_name: reference
+            .file_name()
+            .map_or("model.urdf".into(), |n| n.to_string_lossy().into_owned()),
+        reference: text.into_owned(),
+    })
+}
