@@ -12,13 +12,6 @@ fn zmp(args: &[&str], dir: &Path) -> Output {
         .expect("the binary runs")
 }
 
-fn models() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../models")
-        .canonicalize()
-        .unwrap()
-}
-
 /// A short leg scenario with a tap, written into `dir`.
 fn short_scenario(dir: &Path, extra_expect: &str) -> PathBuf {
     let text = format!(
@@ -32,11 +25,11 @@ fell = false
 {extra_expect}
 
 [sim]
-model = "{}/leg.urdf"
+model = "builtin:leg"
 duration = 0.3
 seed = 7
 
-[sim.knee_servo]
+[sim.joints.knee.servo]
 kp = 8.0
 kd = 0.3
 reference = {{ kind = "sine", amplitude = 0.2, frequency = 1.0 }}
@@ -47,8 +40,7 @@ point = "B"
 time = 0.1
 duration = 0.02
 force = [0.5, 0.0, 0.0]
-"#,
-        models().display()
+"#
     );
     let path = dir.join("short.toml");
     std::fs::write(&path, text).unwrap();
@@ -114,7 +106,7 @@ fn usage_and_configuration_errors_exit_2_and_name_line_and_key() {
         + 1;
     let e = stderr(&o);
     assert!(
-        e.contains(&format!(":{line}:")) && e.contains("substepz"),
+        e.contains(&format!(":{line}:1: `sim.substepz`")) && e.contains("unknown field"),
         "{e}"
     );
 
@@ -124,7 +116,7 @@ fn usage_and_configuration_errors_exit_2_and_name_line_and_key() {
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     let line = text.lines().position(|l| l.starts_with("dt =")).unwrap() + 1;
-    assert!(e.contains("`dt`") && e.contains(&format!(":{line}")), "{e}");
+    assert!(e.contains(&format!(":{line}:6: `sim.dt`")), "{e}");
 }
 
 #[test]
@@ -168,6 +160,7 @@ fn run_writes_a_log_that_matches_the_simulation() {
     let text = std::fs::read_to_string(&path).unwrap();
     let doc: toml::Table = toml::from_str(&text).unwrap();
     let config: zmp_sim::SimConfig = doc["sim"].clone().try_into().unwrap();
+    let joint_names = vec!["ankle".to_owned(), "knee".to_owned()];
     let expected = zmp_sim::Simulation::new(config).unwrap().run();
     let ticks = expected.samples.len();
     assert_eq!(ticks, 300);
@@ -187,17 +180,11 @@ fn run_writes_a_log_that_matches_the_simulation() {
             assert_eq!(schema.name, "foxglove.FrameTransforms");
         }
     }
-    for topic in [
-        "/joints",
-        "/corner_forces",
-        "/cop",
-        "/zmp",
-        "/momentum",
-        "/com",
-        "/torques",
-        "/controller_status",
-        "/tf",
-    ] {
+    // One channel per topic of the signal table, and the three outside it.
+    for topic in zmp_sim::signals::topics()
+        .into_iter()
+        .chain(["/controller_status", "/tf"])
+    {
         assert_eq!(
             counts.get(topic).copied(),
             Some(ticks as u64),
@@ -217,15 +204,27 @@ fn run_writes_a_log_that_matches_the_simulation() {
 
     let mut k_true = Vec::new();
     let mut frames = None;
+    let mut tick = 0;
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-        match m.channel.topic.as_str() {
+        let topic = m.channel.topic.as_str();
+        match topic {
             "/momentum" => k_true.push((m.log_time, v["true"].as_f64().unwrap())),
-            "/tf" if frames.is_none() => frames = Some(v),
+            "/tf" if frames.is_none() => frames = Some(v.clone()),
             _ => {}
         }
+        // Every message of a table topic is exactly the table's message for that sample.
+        if zmp_sim::signals::topics().contains(&topic) {
+            let s = &expected.samples[tick];
+            let want = zmp_sim::signals::message(topic, &joint_names, s).unwrap();
+            assert_eq!(v, want, "{topic} at tick {tick}");
+            if Some(&topic) == zmp_sim::signals::topics().last() {
+                tick += 1;
+            }
+        }
     }
+    assert_eq!(tick, ticks);
     for (i, ((t, k), s)) in k_true.iter().zip(&expected.samples).enumerate() {
         assert_eq!(*t, (s.time * 1e9).round() as u64, "tick {i}");
         assert_eq!(

@@ -21,11 +21,11 @@ description = "a short leg run for the Python tests"
 fell = false
 
 [sim]
-model = "{ROOT / 'models' / 'leg.urdf'}"
+model = "builtin:leg"
 duration = 0.25
 seed = 11
 
-[sim.knee_servo]
+[sim.joints.knee.servo]
 kp = 8.0
 kd = 0.3
 reference = {{ kind = "sine", amplitude = 0.2, frequency = 1.0 }}
@@ -59,8 +59,8 @@ def test_same_run_as_the_cli(scenario_file, tmp_path):
     # The same file and seed: the two logs are byte for byte the same run.
     assert py_log.read_bytes() == cli_log.read_bytes()
     s = result["samples"]
-    assert len(s["time"]) == 250
-    assert np.all(np.diff(s["time"]) > 0)
+    assert len(s["sim.time"]) == 250
+    assert np.all(np.diff(s["sim.time"]) > 0)
     assert result["summary"]["taps"] == 1 and result["fall_time"] is None
     assert all(v["ok"] for v in result["expectations"])
 
@@ -70,13 +70,17 @@ def test_dict_text_and_path_give_the_same_samples(scenario_file):
         "scenario": {"name": "py-short", "description": "a short leg run for the Python tests"},
         "expect": {"fell": False},
         "sim": {
-            "model": str(ROOT / "models" / "leg.urdf"),
+            "model": "builtin:leg",
             "duration": 0.25,
             "seed": 11,
-            "knee_servo": {
-                "kp": 8.0,
-                "kd": 0.3,
-                "reference": {"kind": "sine", "amplitude": 0.2, "frequency": 1.0},
+            "joints": {
+                "knee": {
+                    "servo": {
+                        "kp": 8.0,
+                        "kd": 0.3,
+                        "reference": {"kind": "sine", "amplitude": 0.2, "frequency": 1.0},
+                    },
+                },
             },
             "disturbances": [
                 {"kind": "pulse", "point": "A", "time": 0.1, "duration": 0.02,
@@ -92,7 +96,7 @@ def test_dict_text_and_path_give_the_same_samples(scenario_file):
         for k, v in by_path["samples"].items():
             np.testing.assert_array_equal(other["samples"][k], v, err_msg=k)
     reseeded = zmp.run_scenario(SCENARIO, seed=12)
-    assert not np.array_equal(reseeded["samples"]["corner_raw_0"], by_path["samples"]["corner_raw_0"])
+    assert not np.array_equal(reseeded["samples"]["corner_forces.raw[0]"], by_path["samples"]["corner_forces.raw[0]"])
 
 
 def test_builtins_are_listed_and_run():
@@ -107,10 +111,30 @@ def test_bad_scenarios_raise_config_error():
         zmp.run_scenario(SCENARIO.replace("seed = 11", "seed = 11\ndt = -1.0"))
     with pytest.raises(zmp.ConfigError, match="not a built-in"):
         zmp.run_scenario("no-such-scenario")
+    with pytest.raises(zmp.ConfigError, match="not a built-in model"):
+        zmp.run_scenario(SCENARIO.replace("builtin:leg", "builtin:nope"))
+    with pytest.raises(zmp.ModelError, match="nope.urdf"):
+        zmp.run_scenario(SCENARIO.replace("builtin:leg", "/nonexistent/nope.urdf"))
+
+
+def test_dict_errors_name_the_key_path():
+    """A dict is converted directly, not through JSON and TOML text: the error names the key
+    path, not a line of a text the user never wrote."""
+    base = {"scenario": {"name": "d"}, "sim": {"model": "builtin:leg", "duration": 0.01}}
+    bad_type = {**base, "sim": {**base["sim"], "controller": {"gain": "ten"}}}
+    with pytest.raises(zmp.ConfigError, match=r"`sim\.controller\.gain`") as e:
+        zmp.run_scenario(bad_type)
+    assert "line" not in str(e.value)
+    unknown = {**base, "sim": {**base["sim"], "controller": {"gian": 10.0}}}
+    with pytest.raises(zmp.ConfigError, match=r"sim\.controller.*gian"):
+        zmp.run_scenario(unknown)
+    out_of_range = {**base, "sim": {**base["sim"], "dt": -1.0}}
+    with pytest.raises(zmp.ConfigError, match=r"`sim\.dt`"):
+        zmp.run_scenario(out_of_range)
 
 
 def test_results_pickle():
     result = zmp.run_scenario(SCENARIO)
     back = pickle.loads(pickle.dumps(result))
-    np.testing.assert_array_equal(back["samples"]["momentum_true"], result["samples"]["momentum_true"])
+    np.testing.assert_array_equal(back["samples"]["momentum.true"], result["samples"]["momentum.true"])
     assert back["summary"] == result["summary"]

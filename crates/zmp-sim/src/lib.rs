@@ -36,6 +36,7 @@
 //! # Ok::<(), zmp_sim::SimError>(())
 //! ```
 
+pub mod builtin;
 pub mod config;
 mod error;
 pub mod model;
@@ -45,6 +46,7 @@ pub mod signals;
 mod sim;
 mod world;
 
+pub use builtin::ResolvedModel;
 pub use config::{
     AnkleControl, ControllerParams, Disturbance, EncoderConfig, FallConfig, FsrConfig,
     GroundConfig, JointConfig, MotorConfig, SensorConfig, ServoConfig, SimConfig,

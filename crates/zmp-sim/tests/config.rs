@@ -201,25 +201,3 @@ fn misspelt_fields_are_refused() {
             .is_err()
     );
 }
-
-#[test]
-fn the_shipped_scenarios_build() {
-    let dir = common::models().join("../scenarios");
-    let mut n = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "toml") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
-        let table: toml::Table = toml::from_str(&text).unwrap();
-        let sim = table.get("sim").cloned().expect("a [sim] table");
-        let config: SimConfig = sim
-            .try_into()
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        Simulation::with_base_dir(config, &dir)
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        n += 1;
-    }
-    assert!(n >= 5, "{n} scenarios");
-}

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use zmp_sim::{SensorConfig, SimConfig};
 
-/// The workspace's `models/` folder.
+/// The simulator's `models/` folder (the built-in models).
 pub fn models() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models")
 }
 
 /// The leg, with the model path resolved.

@@ -1,5 +1,7 @@
-//! The MCAP log: JSON messages with JSON schemas on one channel per signal group, `log_time`
-//! = simulation time, `foxglove.FrameTransforms` for the 3D panel, the URDF and scenario
+//! The MCAP log: JSON messages with JSON schemas on one channel per topic of zmp-sim's signal
+//! table ([`zmp_sim::signals`]: the channels, schemas and messages all derive from it; this
+//! module lists no field), `log_time` = simulation time, the controller status as named
+//! flags, events, `foxglove.FrameTransforms` for the 3D panel, the URDF and scenario
 //! attached, a metadata record. Written tick by tick, so a run that ends early still leaves a
 //! finished, indexed file.
 
@@ -7,82 +9,10 @@ use std::{collections::BTreeMap, fs::File, io::BufWriter, path::Path};
 
 use serde_json::{Map, Value, json};
 use zmp_core::Status;
-use zmp_sim::{Event, RobotModel, Sample};
+use zmp_sim::{Event, Sample, signals};
 
-use crate::exit::Failure;
-
-type Field = (&'static str, fn(&Sample) -> f64);
-
-/// The numeric channels: `(topic, fields)`. The plots read these same names back.
-pub const TOPICS: &[(&str, &[Field])] = &[
-    (
-        "/joints",
-        &[
-            ("ankle_angle", |s| s.ankle_angle),
-            ("ankle_angle_true", |s| s.ankle_angle_true),
-            ("ankle_rate", |s| s.ankle_rate),
-            ("ankle_rate_true", |s| s.ankle_rate_true),
-            ("knee_angle", |s| s.knee_angle),
-            ("knee_angle_true", |s| s.knee_angle_true),
-            ("knee_rate", |s| s.knee_rate),
-            ("knee_rate_true", |s| s.knee_rate_true),
-            ("knee_reference", |s| s.knee_reference),
-        ],
-    ),
-    (
-        "/corner_forces",
-        &[
-            ("raw_0", |s| s.corner_raw[0]),
-            ("raw_1", |s| s.corner_raw[1]),
-            ("raw_2", |s| s.corner_raw[2]),
-            ("raw_3", |s| s.corner_raw[3]),
-            ("calibrated_0", |s| s.corner_force[0]),
-            ("calibrated_1", |s| s.corner_force[1]),
-            ("calibrated_2", |s| s.corner_force[2]),
-            ("calibrated_3", |s| s.corner_force[3]),
-            ("true_0", |s| s.corner_force_true[0]),
-            ("true_1", |s| s.corner_force_true[1]),
-            ("true_2", |s| s.corner_force_true[2]),
-            ("true_3", |s| s.corner_force_true[3]),
-        ],
-    ),
-    (
-        "/cop",
-        &[
-            ("x", |s| s.cop_x),
-            ("y", |s| s.cop_y),
-            ("x_true", |s| s.cop_x_true),
-            ("y_true", |s| s.cop_y_true),
-            ("normal_force", |s| s.normal_force),
-            ("normal_force_true", |s| s.normal_force_true),
-        ],
-    ),
-    (
-        "/zmp",
-        &[
-            ("command", |s| s.zmp_command),
-            ("motion_true", |s| s.zmp_motion_true),
-        ],
-    ),
-    (
-        "/momentum",
-        &[
-            ("estimate", |s| s.momentum),
-            ("true", |s| s.momentum_true),
-            ("reference", |s| s.momentum_reference),
-        ],
-    ),
-    ("/com", &[("x", |s| s.com_x_true), ("z", |s| s.com_z_true)]),
-    (
-        "/torques",
-        &[
-            ("ankle_command", |s| s.ankle_torque_command),
-            ("ankle_applied", |s| s.ankle_torque_applied),
-            ("knee_command", |s| s.knee_torque_command),
-            ("knee_applied", |s| s.knee_torque_applied),
-        ],
-    ),
-];
+use crate::error::{Error, Result};
+use zmp_sim::ResolvedModel;
 
 const STATUS_TOPIC: &str = "/controller_status";
 const EVENT_TOPIC: &str = "/events";
@@ -114,10 +44,10 @@ const FRAME_TRANSFORMS_SCHEMA: &str = r#"{
   }
 }"#;
 
-fn numeric_schema(topic: &str, fields: &[&str]) -> String {
+fn flag_schema(topic: &str, fields: &[&str]) -> String {
     let props: Map<String, Value> = fields
         .iter()
-        .map(|f| ((*f).to_owned(), json!({"type": "number"})))
+        .map(|f| ((*f).to_owned(), json!({"type": "integer"})))
         .collect();
     json!({"title": topic.trim_start_matches('/'), "type": "object", "properties": props})
         .to_string()
@@ -130,43 +60,53 @@ fn nanos(t: f64) -> u64 {
 /// An open log.
 pub struct Log {
     writer: mcap::Writer<BufWriter<File>>,
-    channels: Vec<u16>,
+    /// `(topic, channel)` of each topic of the signal table.
+    channels: Vec<(&'static str, u16)>,
+    /// The model's joint names, in chain order.
+    joint_names: Vec<String>,
     status: u16,
     events: u16,
     tf: u16,
     sequence: u32,
+    /// The file, for errors.
+    path: std::path::PathBuf,
     /// `(parent, child, joint origin)` of each joint, and the foot's link name.
     frames: Vec<(String, String, [f64; 3])>,
     foot: String,
-}
-
-fn err(e: mcap::McapError) -> Failure {
-    Failure::Runtime(format!("MCAP: {e}"))
 }
 
 impl Log {
     /// Creates the file and writes schemas, channels, attachments and metadata.
     pub fn create(
         path: &Path,
-        model: &RobotModel,
+        resolved: &ResolvedModel,
         scenario_text: &str,
         metadata: BTreeMap<String, String>,
-    ) -> Result<Self, Failure> {
-        let file =
-            File::create(path).map_err(|e| Failure::Runtime(format!("{}: {e}", path.display())))?;
+    ) -> Result<Self> {
+        let model = &resolved.model;
+        let err = |e: mcap::McapError| Error::Log {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
+        let file = File::create(path).map_err(|e| Error::io(path, e))?;
         let mut w = mcap::Writer::new(BufWriter::new(file)).map_err(err)?;
         let none = BTreeMap::new();
+        let joint_names = model.joint_names();
         let mut channels = Vec::new();
-        for (topic, fields) in TOPICS {
-            let names: Vec<&str> = fields.iter().map(|f| f.0).collect();
+        for topic in signals::topics() {
+            let schema = signals::schema(topic, &joint_names).map_err(|e| Error::Log {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?;
             let schema = w
                 .add_schema(
                     topic.trim_start_matches('/'),
                     "jsonschema",
-                    numeric_schema(topic, &names).as_bytes(),
+                    schema.to_string().as_bytes(),
                 )
                 .map_err(err)?;
-            channels.push(w.add_channel(schema, topic, "json", &none).map_err(err)?);
+            let channel = w.add_channel(schema, topic, "json", &none).map_err(err)?;
+            channels.push((topic, channel));
         }
         let mut flags: Vec<&str> = Status::from_bits(u8::MAX).names().collect();
         flags.push("bits");
@@ -174,7 +114,7 @@ impl Log {
             .add_schema(
                 "controller_status",
                 "jsonschema",
-                numeric_schema(STATUS_TOPIC, &flags).as_bytes(),
+                flag_schema(STATUS_TOPIC, &flags).as_bytes(),
             )
             .map_err(err)?;
         let status = w
@@ -200,15 +140,11 @@ impl Log {
             .add_channel(schema, TF_TOPIC, "json", &none)
             .map_err(err)?;
 
-        let urdf = std::fs::read(&model.path).unwrap_or_default();
         for (name, media, data) in [
             (
-                model
-                    .path
-                    .file_name()
-                    .map_or("model.urdf".into(), |n| n.to_string_lossy().into_owned()),
+                resolved.file_name.clone(),
                 "application/xml",
-                urdf,
+                resolved.urdf.as_bytes().to_vec(),
             ),
             (
                 "scenario.toml".to_owned(),
@@ -248,16 +184,25 @@ impl Log {
         Ok(Self {
             writer: w,
             channels,
+            joint_names,
             status,
             events,
             tf,
             sequence: 0,
+            path: path.to_path_buf(),
             frames,
             foot,
         })
     }
 
-    fn write(&mut self, channel: u16, time: f64, value: &Value) -> Result<(), Failure> {
+    fn err(&self, e: mcap::McapError) -> Error {
+        Error::Log {
+            path: self.path.clone(),
+            message: e.to_string(),
+        }
+    }
+
+    fn write(&mut self, channel: u16, time: f64, value: &Value) -> Result<()> {
         self.sequence += 1;
         let header = mcap::records::MessageHeader {
             channel_id: channel,
@@ -267,17 +212,17 @@ impl Log {
         };
         self.writer
             .write_to_known_channel(&header, value.to_string().as_bytes())
-            .map_err(err)
+            .map_err(|e| self.err(e))
     }
 
     /// Writes one tick: every numeric channel, the status and the frame transforms.
-    pub fn sample(&mut self, s: &Sample) -> Result<(), Failure> {
-        for ((_, fields), channel) in TOPICS.iter().zip(self.channels.clone()) {
-            let msg: Map<String, Value> = fields
-                .iter()
-                .map(|(n, f)| ((*n).to_owned(), json!(f(s))))
-                .collect();
-            self.write(channel, s.time, &Value::Object(msg))?;
+    pub fn sample(&mut self, s: &Sample) -> Result<()> {
+        for (topic, channel) in self.channels.clone() {
+            let msg = signals::message(topic, &self.joint_names, s).map_err(|e| Error::Log {
+                path: self.path.clone(),
+                message: e.to_string(),
+            })?;
+            self.write(channel, s.time, &msg)?;
         }
         let st = Status::from_bits(s.status);
         let mut msg: Map<String, Value> = Status::from_bits(u8::MAX)
@@ -291,8 +236,8 @@ impl Log {
     }
 
     /// Writes an event.
-    pub fn event(&mut self, e: &Event) -> Result<(), Failure> {
-        let mut v = serde_json::to_value(e).map_err(|e| Failure::Runtime(e.to_string()))?;
+    pub fn event(&mut self, e: &Event) -> Result<()> {
+        let mut v = serde_json::to_value(e).unwrap_or(Value::Null);
         if let Value::Object(m) = &mut v {
             m.insert("time".into(), json!(e.time));
         }
@@ -311,7 +256,7 @@ impl Log {
         for ((parent, child, origin), angle) in self
             .frames
             .iter()
-            .zip([s.ankle_angle_true, s.knee_angle_true])
+            .zip(s.joints().iter().map(|j| j.angle_true))
         {
             list.push(json!({
                 "timestamp": stamp, "parent_frame_id": parent, "child_frame_id": child,
@@ -322,41 +267,74 @@ impl Log {
     }
 
     /// Finishes the file (summary, indexes).
-    pub fn finish(mut self) -> Result<(), Failure> {
-        self.writer.finish().map(drop).map_err(err)
+    pub fn finish(mut self) -> Result<()> {
+        let done = self.writer.finish();
+        done.map(drop).map_err(|e| self.err(e))
     }
 }
 
-/// Time series read back from a log: `topic/field` → values, and the time base.
+/// Time series read back from a log (or taken from samples in memory), by the signal
+/// table's column paths (`momentum.true`, `joints.knee.angle`, `corner_forces.raw[0]`).
 pub struct Series {
     /// Time of each tick, s.
     pub time: Vec<f64>,
-    /// Values per `topic/field`, aligned with `time`.
+    /// Values per column path, aligned with `time`.
     pub columns: BTreeMap<String, Vec<f64>>,
+    /// The model's joint names, in chain order.
+    pub joint_names: Vec<String>,
     /// Events as `(time, kind)`.
     pub events: Vec<(f64, String)>,
     /// The metadata record `zmp`.
     pub metadata: BTreeMap<String, String>,
 }
 
+/// The flat column path of every leaf of a message on `topic`, by the signal table's rule:
+/// `<topic without slash>.<key>.<key>` for objects, `<field>[k]` for arrays.
+fn flatten(prefix: &str, value: &Value, out: &mut Vec<(String, f64)>) {
+    match value {
+        Value::Object(m) => {
+            for (k, v) in m {
+                flatten(&format!("{prefix}.{k}"), v, out);
+            }
+        }
+        Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                flatten(&format!("{prefix}[{i}]"), v, out);
+            }
+        }
+        Value::Bool(b) => out.push((prefix.to_owned(), f64::from(u8::from(*b)))),
+        other => out.push((prefix.to_owned(), other.as_f64().unwrap_or(f64::NAN))),
+    }
+}
+
 impl Series {
-    /// A column by `topic/field` name (empty if absent).
-    pub fn col(&self, name: &str) -> &[f64] {
-        self.columns.get(name).map_or(&[], Vec::as_slice)
+    /// The column `id` for joint or corner `index` (0 for a scalar); an error names the
+    /// column if the series does not hold it (a plot never draws an empty line silently).
+    pub fn col(&self, id: signals::SignalId, index: usize) -> Result<&[f64]> {
+        let path = id.path(&self.joint_names, index).unwrap_or_default();
+        self.columns
+            .get(&path)
+            .map(Vec::as_slice)
+            .ok_or_else(|| Error::Log {
+                path: std::path::PathBuf::from(self.metadata.get("scenario").map_or("", |s| s)),
+                message: format!("no signal `{path}` ({id:?}, index {index}) in the series"),
+            })
     }
 
-    /// From samples in memory, with the same names the log uses.
+    /// From samples in memory, with the column paths the log uses.
     pub fn from_samples(
         samples: &[Sample],
         events: &[Event],
+        joint_names: &[String],
         metadata: BTreeMap<String, String>,
     ) -> Self {
-        let mut columns = BTreeMap::new();
-        for (topic, fields) in TOPICS {
-            for (name, f) in *fields {
-                columns.insert(format!("{topic}/{name}"), samples.iter().map(f).collect());
-            }
-        }
+        let columns = signals::columns(joint_names)
+            .into_iter()
+            .map(|c| {
+                let values = samples.iter().map(|s| c.read(s)).collect();
+                (c.path, values)
+            })
+            .collect();
         let events = events
             .iter()
             .map(|e| {
@@ -372,45 +350,50 @@ impl Series {
         Self {
             time: samples.iter().map(|s| s.time).collect(),
             columns,
+            joint_names: joint_names.to_vec(),
             events,
             metadata,
         }
     }
 
     /// Reads a log written by [`Log`].
-    pub fn read(path: &Path) -> Result<Self, Failure> {
-        let bytes =
-            std::fs::read(path).map_err(|e| Failure::Config(format!("{}: {e}", path.display())))?;
-        let bad = |e: mcap::McapError| {
-            Failure::Config(format!("{}: not a readable MCAP file: {e}", path.display()))
+    pub fn read(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let bad = |e: mcap::McapError| Error::Log {
+            path: path.to_path_buf(),
+            message: format!("not a readable MCAP file: {e}"),
         };
+        let topics = signals::topics();
         let mut columns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         let mut time = Vec::new();
         let mut events = Vec::new();
+        let mut joint_names: Vec<String> = Vec::new();
         for message in mcap::MessageStream::new(&bytes).map_err(bad)? {
             let m = message.map_err(bad)?;
             let topic = m.channel.topic.as_str();
-            let Ok(Value::Object(obj)) = serde_json::from_slice::<Value>(&m.data) else {
+            let Ok(value) = serde_json::from_slice::<Value>(&m.data) else {
                 continue;
             };
             if topic == EVENT_TOPIC {
-                let kind = obj
+                let kind = value
                     .get("kind")
                     .and_then(Value::as_str)
                     .unwrap_or_default()
                     .to_owned();
                 events.push((m.log_time as f64 * 1e-9, kind));
-            } else if let Some((first, _)) = TOPICS.first() {
-                if topic == *first {
+            } else if topics.contains(&topic) {
+                if Some(&topic) == topics.first() {
                     time.push(m.log_time as f64 * 1e-9);
                 }
-                if TOPICS.iter().any(|(t, _)| *t == topic) {
-                    for (k, v) in obj {
-                        columns
-                            .entry(format!("{topic}/{k}"))
-                            .or_default()
-                            .push(v.as_f64().unwrap_or(f64::NAN));
+                if topic == "/joints" && joint_names.is_empty() {
+                    if let Value::Object(j) = &value {
+                        joint_names = j.keys().cloned().collect();
                     }
+                }
+                let mut leaves = Vec::new();
+                flatten(topic.trim_start_matches('/'), &value, &mut leaves);
+                for (k, v) in leaves {
+                    columns.entry(k).or_default().push(v);
                 }
             }
         }
@@ -423,9 +406,14 @@ impl Series {
                 }
             }
         }
+        // The chain order of the joints is in the metadata (JSON objects are unordered).
+        if let Some(order) = metadata.get("joints") {
+            joint_names = order.split(',').map(str::to_owned).collect();
+        }
         Ok(Self {
             time,
             columns,
+            joint_names,
             events,
             metadata,
         })
