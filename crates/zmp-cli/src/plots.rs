@@ -8,7 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::exit::Failure;
-use crate::log::Series;
+use zmp_scenario::log::Series;
+use zmp_sim::signals::SignalId;
 
 const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 const COLORS: [RGBColor; 4] = [
@@ -31,8 +32,8 @@ struct Figure<'a> {
     file: &'a str,
     title: &'a str,
     y_label: &'a str,
-    /// `(legend, column, scale)`: values are multiplied by `scale` (e.g. 1e3 for mm).
-    lines: Vec<(&'a str, &'a str, f64)>,
+    /// `(legend, values, scale)`: the values are multiplied by `scale` (e.g. 1e3 for mm).
+    lines: Vec<(String, &'a [f64], f64)>,
     /// `(legend, y)` horizontal lines (already scaled).
     levels: Vec<(&'a str, f64)>,
     /// Times of vertical markers, s.
@@ -51,8 +52,8 @@ where
     let t_end = s.time.last().copied().unwrap_or(1.0).max(1e-3);
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for (_, col, k) in &fig.lines {
-        for v in s.col(col).iter().map(|v| v * k).filter(|v| v.is_finite()) {
+    for (_, values, k) in &fig.lines {
+        for v in values.iter().map(|v| v * k).filter(|v| v.is_finite()) {
             lo = lo.min(v);
             hi = hi.max(v);
         }
@@ -79,13 +80,13 @@ where
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(|e| e.to_string())?;
-    for (i, (legend, col, k)) in fig.lines.iter().enumerate() {
+    for (i, (legend, values, k)) in fig.lines.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
-        let pts = s.time.iter().zip(s.col(col)).map(|(t, v)| (*t, v * k));
+        let pts = s.time.iter().zip(values.iter()).map(|(t, v)| (*t, v * k));
         chart
             .draw_series(LineSeries::new(pts, color.stroke_width(2)))
             .map_err(|e| e.to_string())?
-            .label(*legend)
+            .label(legend.as_str())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
@@ -134,14 +135,34 @@ pub fn write_all(s: &Series, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
     if let (Some(heel), Some(toe)) = (meta("sole_heel"), meta("sole_toe")) {
         sole = vec![("heel edge", heel * 1e3), ("toe edge", toe * 1e3)];
     }
+    // Every series by its typed signal: a signal the log lacks is an error, not an empty line.
+    let col = |id: SignalId, index: usize| s.col(id, index).map_err(Failure::from);
+    let joints = &s.joint_names;
+    let mut angles = Vec::new();
+    let mut torques = Vec::new();
+    for (j, name) in joints.iter().enumerate() {
+        angles.push((name.clone(), col(SignalId::JointAngle, j)?, 1.0));
+        if j > 0 {
+            angles.push((
+                format!("{name} reference"),
+                col(SignalId::JointReference, j)?,
+                1.0,
+            ));
+        }
+        torques.push((
+            format!("{name} applied"),
+            col(SignalId::TorqueApplied, j)?,
+            1.0,
+        ));
+    }
     let figures = [
         Figure {
             file: "fig04_zmp_tracking",
             title: "ZMP reference and measured ZMP (Fig. 4)",
             y_label: "ZMP x [mm]",
             lines: vec![
-                ("commanded", "/zmp/command", 1e3),
-                ("measured (4 sensors)", "/cop/x", 1e3),
+                ("commanded".into(), col(SignalId::ZmpCommand, 0)?, 1e3),
+                ("measured (4 sensors)".into(), col(SignalId::CopX, 0)?, 1e3),
             ],
             levels: vec![],
             markers: vec![],
@@ -150,11 +171,7 @@ pub fn write_all(s: &Series, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
             file: "fig09_joint_angles",
             title: "Joint angles (Fig. 9)",
             y_label: "angle [rad]",
-            lines: vec![
-                ("ankle", "/joints/ankle_angle", 1.0),
-                ("knee", "/joints/knee_angle", 1.0),
-                ("knee reference", "/joints/knee_reference", 1.0),
-            ],
+            lines: angles,
             levels: vec![],
             markers: vec![],
         },
@@ -163,9 +180,13 @@ pub fn write_all(s: &Series, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
             title: "Angular momentum about Psi (Figs. 10, 13)",
             y_label: "K [N m s]",
             lines: vec![
-                ("true", "/momentum/true", 1.0),
-                ("estimated", "/momentum/estimate", 1.0),
-                ("reference", "/momentum/reference", 1.0),
+                ("true".into(), col(SignalId::MomentumTrue, 0)?, 1.0),
+                ("estimated".into(), col(SignalId::MomentumEstimate, 0)?, 1.0),
+                (
+                    "reference".into(),
+                    col(SignalId::MomentumReference, 0)?,
+                    1.0,
+                ),
             ],
             levels: vec![],
             markers: taps.clone(),
@@ -175,20 +196,21 @@ pub fn write_all(s: &Series, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
             title: "Commanded and real ZMP in the sole (Fig. 11)",
             y_label: "ZMP x [mm]",
             lines: vec![
-                ("commanded", "/zmp/command", 1e3),
-                ("real (contact forces)", "/cop/x_true", 1e3),
+                ("commanded".into(), col(SignalId::ZmpCommand, 0)?, 1e3),
+                (
+                    "real (contact forces)".into(),
+                    col(SignalId::CopXTrue, 0)?,
+                    1e3,
+                ),
             ],
             levels: sole,
             markers: taps.clone(),
         },
         Figure {
             file: "fig12_taps_torque",
-            title: "Ankle torque and taps (Fig. 12; taps marked)",
+            title: "Joint torques and taps (Fig. 12; taps marked)",
             y_label: "torque [N m]",
-            lines: vec![
-                ("ankle applied", "/torques/ankle_applied", 1.0),
-                ("knee applied", "/torques/knee_applied", 1.0),
-            ],
+            lines: torques,
             levels: vec![],
             markers: taps,
         },

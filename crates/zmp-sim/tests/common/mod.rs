@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use zmp_sim::{SensorConfig, SimConfig};
 
-/// The workspace's `models/` folder.
+/// The simulator's `models/` folder (the built-in models).
 pub fn models() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models")
 }
 
 /// The leg, with the model path resolved.
@@ -34,9 +34,10 @@ pub fn ideal_sensors() -> SensorConfig {
     }
 }
 
-/// No joint friction at ankle and knee.
+/// No joint friction at the leg's ankle and knee.
 pub fn frictionless(mut c: SimConfig) -> SimConfig {
-    for j in [&mut c.ankle, &mut c.knee] {
+    for name in ["ankle", "knee"] {
+        let j = c.joint_mut(name);
         j.coulomb = Some(0.0);
         j.viscous = Some(0.0);
     }
