@@ -11,7 +11,7 @@
 use serde_json::{Value, json};
 use zmp_core::{
     Calibration, Chain, ControllerConfig, CopReading, Foot, JointState, Link, MomentumController,
-    Sole, TangentialForce, TickInput, Vec2,
+    Sagittal, Sole, SolePoint, TangentialForce, TickInput,
     ankle::{ankle_torque_for_point_p, ankle_torque_for_zmp, zmp_for_ankle_torque},
     cop::center_of_pressure,
     dynamics::inverse_dynamics,
@@ -50,12 +50,24 @@ fn arr<const N: usize>(row: &[f64]) -> [f64; N] {
     core::array::from_fn(|i| row.get(i).copied().unwrap_or(f64::NAN))
 }
 
-fn v2(v: &Value) -> Vec2<f64> {
+fn pair(v: &Value) -> (f64, f64) {
     let p = nums(v);
-    Vec2::new(
+    (
         p.first().copied().unwrap_or(f64::NAN),
         p.get(1).copied().unwrap_or(f64::NAN),
     )
+}
+
+/// A sagittal point `[x, z]`.
+fn sagittal(v: &Value) -> Sagittal<f64> {
+    let (x, z) = pair(v);
+    Sagittal::new(x, z)
+}
+
+/// A sole-plane point `[x, y]`.
+fn sole_point(v: &Value) -> SolePoint<f64> {
+    let (x, y) = pair(v);
+    SolePoint::new(x, y)
 }
 
 /// JSON has no NaN: non-finite values are written as null.
@@ -66,9 +78,9 @@ fn out(x: f64) -> Value {
 fn chain<const N: usize>(leg: &Value) -> Chain<f64, N> {
     let foot = &leg["foot"];
     let sole = nums(&foot["sole"]);
-    let corners: Vec<Vec2<f64>> = foot["corners"]
+    let corners: Vec<SolePoint<f64>> = foot["corners"]
         .as_array()
-        .map(|a| a.iter().map(v2).collect())
+        .map(|a| a.iter().map(sole_point).collect())
         .unwrap_or_default();
     let links: Vec<Link<f64>> = leg["links"]
         .as_array()
@@ -77,8 +89,8 @@ fn chain<const N: usize>(leg: &Value) -> Chain<f64, N> {
                 .map(|l| Link {
                     mass: num(&l["mass"]),
                     inertia: num(&l["inertia"]),
-                    com: v2(&l["com"]),
-                    joint: v2(&l["joint"]),
+                    com: sagittal(&l["com"]),
+                    joint: sagittal(&l["joint"]),
                 })
                 .collect()
         })
@@ -87,7 +99,7 @@ fn chain<const N: usize>(leg: &Value) -> Chain<f64, N> {
         gravity: num(&leg["gravity"]),
         foot: Foot {
             mass: num(&foot["mass"]),
-            com: v2(&foot["com"]),
+            com: sagittal(&foot["com"]),
             ankle_height: num(&foot["ankle_height"]),
             sole: Sole {
                 heel: sole[0],
@@ -142,7 +154,7 @@ fn run<const N: usize>(chain: Chain<f64, N>, input: &Value) -> Value {
     let q = table(&input["q"]);
     let qd = table(&input["qd"]);
     let qdd = table(&input["qdd"]);
-    let point = v2(&input["point"]);
+    let point = sagittal(&input["point"]);
     let phi1 = num(&input["phi1"]);
     let g = chain.gravity;
     let mut o = serde_json::Map::new();
@@ -165,9 +177,9 @@ fn run<const N: usize>(chain: Chain<f64, N>, input: &Value) -> Value {
         };
         let s = forward_kinematics(&chain, &j);
         let c = center_of_mass(&chain, &s);
-        com.push(json!([c.x, c.y]));
+        com.push(json!([c.x, c.z]));
         let p = linear_momentum(&chain, &s);
-        lin.push(json!([p.x, p.y]));
+        lin.push(json!([p.x, p.z]));
         kpsi.push(out(angular_momentum_psi(&chain, &s, phi1)));
         kabout.push(out(angular_momentum_about(&chain, &s, point)));
         grav.push(out(gravity_moment(&chain, &s)));
@@ -180,8 +192,8 @@ fn run<const N: usize>(chain: Chain<f64, N>, input: &Value) -> Value {
             .iter()
             .map(|b| {
                 json!({
-                    "joint": [b.joint.x, b.joint.y], "com": [b.com.x, b.com.y],
-                    "com_vel": [b.com_vel.x, b.com_vel.y], "com_acc": [b.com_acc.x, b.com_acc.y],
+                    "joint": [b.joint.x, b.joint.z], "com": [b.com.x, b.com.z],
+                    "com_vel": [b.com_vel.x, b.com_vel.z], "com_acc": [b.com_acc.x, b.com_acc.z],
                     "pitch": b.pitch, "pitch_rate": b.pitch_rate, "pitch_acc": b.pitch_acc,
                 })
             })

@@ -3,7 +3,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use zmp_core::{
-    Chain, ControllerConfig, Foot, JointState, Link, Sole, Vec2,
+    Chain, ControllerConfig, Foot, JointState, Link, Sagittal, Sole, SolePoint,
     ankle::{ankle_torque_for_point_p, ankle_torque_for_zmp, zmp_for_ankle_torque},
     cop::{CopReading, center_of_pressure, corner_forces_for},
     dynamics::{forward_dynamics, inverse_dynamics},
@@ -93,8 +93,8 @@ impl AnyChain {
             let first = links.first().copied().unwrap_or(Link {
                 mass: f64::NAN,
                 inertia: f64::NAN,
-                com: Vec2::zeros(),
-                joint: Vec2::zeros(),
+                com: Sagittal::zeros(),
+                joint: Sagittal::zeros(),
             });
             Chain {
                 gravity: g,
@@ -169,19 +169,19 @@ fn parse_foot(d: &Bound<'_, PyDict>) -> PyResult<Foot<f64>> {
     let corners: Vec<Vec<f64>> = get(d, "corners", "foot")?
         .extract()
         .map_err(|_| errors::model("foot.corners must be four (x, y) pairs"))?;
-    let corners: Vec<Vec2<f64>> = corners
+    let corners: Vec<SolePoint<f64>> = corners
         .iter()
         .map(|c| match c.as_slice() {
-            [x, y] => Ok(Vec2::new(*x, *y)),
+            [x, y] => Ok(SolePoint::new(*x, *y)),
             _ => Err(errors::model("foot.corners must be four (x, y) pairs")),
         })
         .collect::<PyResult<_>>()?;
-    let corners: [Vec2<f64>; 4] = corners
+    let corners: [SolePoint<f64>; 4] = corners
         .try_into()
         .map_err(|_| errors::model("foot.corners must be four (x, y) pairs"))?;
     Ok(Foot {
         mass: number(d, "mass", "foot")?,
-        com: Vec2::new(com[0], com[1]),
+        com: Sagittal::new(com[0], com[1]),
         ankle_height: number(d, "ankle_height", "foot")?,
         sole: Sole {
             heel,
@@ -201,8 +201,8 @@ fn parse_link(d: &Bound<'_, PyDict>, i: usize) -> PyResult<Link<f64>> {
     Ok(Link {
         mass: number(d, "mass", &what)?,
         inertia: number(d, "inertia", &what)?,
-        com: Vec2::new(com[0], com[1]),
-        joint: Vec2::new(joint[0], joint[1]),
+        com: Sagittal::new(com[0], com[1]),
+        joint: Sagittal::new(joint[0], joint[1]),
     })
 }
 
@@ -260,7 +260,7 @@ impl Leg {
         let data = each_n!(&self.chain, AnyChain, c => compute(py, t, 1, |i, o| {
             let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)).with_rates(qd.arr(i)));
             let [px, pz] = point.arr::<2>(i);
-            o[0] = angular_momentum_about(c, &s, Vec2::new(px, pz));
+            o[0] = angular_momentum_about(c, &s, Sagittal::new(px, pz));
         }));
         output(py, t, &[], data)
     }
@@ -271,8 +271,8 @@ impl Leg {
     }
 }
 
-fn pair(v: Vec2<f64>) -> (f64, f64) {
-    (v.x, v.y)
+fn pair(v: Sagittal<f64>) -> (f64, f64) {
+    (v.x, v.z)
 }
 
 #[pymethods]
@@ -366,7 +366,7 @@ impl Leg {
         foot.set_item("com", pair(f.com))?;
         foot.set_item("ankle_height", f.ankle_height)?;
         foot.set_item("sole", (f.sole.heel, f.sole.toe, f.sole.right, f.sole.left))?;
-        let corners: Vec<(f64, f64)> = f.corners.iter().map(|c| pair(*c)).collect();
+        let corners: Vec<(f64, f64)> = f.corners.iter().map(|c| (c.x, c.y)).collect();
         foot.set_item("corners", corners)?;
         let links = PyList::empty(py);
         for l in self.chain.links() {
@@ -464,8 +464,8 @@ impl Leg {
             let s = forward_kinematics(c, &joints(&q, &qd, &qdd, i));
             for (b, chunk) in s.links.iter().zip(o.chunks_exact_mut(per)) {
                 chunk.copy_from_slice(&[
-                    b.joint.x, b.joint.y, b.com.x, b.com.y, b.com_vel.x, b.com_vel.y,
-                    b.com_acc.x, b.com_acc.y, b.pitch, b.pitch_rate, b.pitch_acc,
+                    b.joint.x, b.joint.z, b.com.x, b.com.z, b.com_vel.x, b.com_vel.z,
+                    b.com_acc.x, b.com_acc.z, b.pitch, b.pitch_rate, b.pitch_acc,
                 ]);
             }
         }));
@@ -499,7 +499,7 @@ impl Leg {
         let data = each_n!(&self.chain, AnyChain, c => compute(py, t, 2, |i, o| {
             let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)));
             let p = center_of_mass(c, &s);
-            o.copy_from_slice(&[p.x, p.y]);
+            o.copy_from_slice(&[p.x, p.z]);
         }));
         output(py, t, &[2], data)
     }
@@ -517,7 +517,7 @@ impl Leg {
         let data = each_n!(&self.chain, AnyChain, c => compute(py, t, 2, |i, o| {
             let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)).with_rates(qd.arr(i)));
             let p = linear_momentum(c, &s);
-            o.copy_from_slice(&[p.x, p.y]);
+            o.copy_from_slice(&[p.x, p.z]);
         }));
         output(py, t, &[2], data)
     }

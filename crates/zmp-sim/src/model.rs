@@ -15,7 +15,7 @@
 use std::path::{Path, PathBuf};
 
 use zmp_core::any::{AnyChain, MAX_LINKS};
-use zmp_core::{Chain, Foot, Link, ModelError, Sole, Vec2};
+use zmp_core::{Chain, Foot, Link, ModelError, Sagittal, Sole, SolePoint};
 
 use crate::SimError;
 
@@ -76,7 +76,7 @@ pub struct RobotModel {
     /// Ankle height `h` above the sole plane, m.
     pub ankle_height: f64,
     /// The corner sensors `(x, y)` on the sole plane, in the order of the readings.
-    pub corners: [Vec2<f64>; 4],
+    pub corners: [SolePoint<f64>; 4],
     /// The named points.
     pub points: Vec<NamedPoint>,
 }
@@ -306,7 +306,7 @@ impl RobotModel {
             joints,
             sole,
             ankle_height,
-            corners: corners3.map(|c| Vec2::new(c[0], c[1])),
+            corners: corners3.map(|c| SolePoint::new(c[0], c[1])),
             points,
         })
     }
@@ -359,7 +359,7 @@ impl RobotModel {
         let foot_body = &self.bodies[0];
         Foot {
             mass: foot_body.mass,
-            com: Vec2::new(foot_body.com[0], foot_body.com[2]),
+            com: Sagittal::new(foot_body.com[0], foot_body.com[2]),
             ankle_height: self.ankle_height,
             sole: self.sole,
             corners: self.corners,
@@ -373,8 +373,8 @@ impl RobotModel {
         Link {
             mass: body.mass,
             inertia: body.inertia[1][1],
-            com: Vec2::new(body.com[0], body.com[2]),
-            joint: Vec2::new(joint.origin[0], joint.origin[2]),
+            com: Sagittal::new(body.com[0], body.com[2]),
+            joint: Sagittal::new(joint.origin[0], joint.origin[2]),
         }
     }
 

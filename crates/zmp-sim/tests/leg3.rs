@@ -44,7 +44,7 @@ fn it_loads_as_three_joints() {
     // A slender bar's I_yy = m (L^2 + a^2) / 12 about its COM.
     let thigh = chain.links()[1];
     assert!((thigh.inertia - 0.35 * (0.14f64.powi(2) + 0.03f64.powi(2)) / 12.0).abs() < 1e-8);
-    assert_eq!(thigh.joint.y, 0.14);
+    assert_eq!(thigh.joint.z, 0.14);
 }
 
 #[test]

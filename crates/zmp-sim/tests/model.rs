@@ -17,7 +17,7 @@ fn leg_urdf_is_the_desktop_leg() {
     let f = (&chain.foot, &r.foot);
     assert!(close(chain.gravity, r.gravity));
     assert!(close(f.0.mass, f.1.mass));
-    assert!(close(f.0.com.x, f.1.com.x) && close(f.0.com.y, f.1.com.y));
+    assert!(close(f.0.com.x, f.1.com.x) && close(f.0.com.z, f.1.com.z));
     assert!(close(f.0.ankle_height, f.1.ankle_height));
     for (a, b) in [
         (f.0.sole.heel, f.1.sole.heel),
@@ -33,8 +33,8 @@ fn leg_urdf_is_the_desktop_leg() {
     for (a, b) in chain.links.iter().zip(&r.links) {
         assert!(close(a.mass, b.mass));
         assert!(close(a.inertia, b.inertia));
-        assert!(close(a.com.x, b.com.x) && close(a.com.y, b.com.y));
-        assert!(close(a.joint.x, b.joint.x) && close(a.joint.y, b.joint.y));
+        assert!(close(a.com.x, b.com.x) && close(a.com.z, b.com.z));
+        assert!(close(a.joint.x, b.joint.x) && close(a.joint.z, b.joint.z));
     }
     assert_eq!(model.joints[0].name, "ankle");
     assert_eq!(model.joints[1].name, "knee");

@@ -15,7 +15,7 @@
 use rapier3d_f64::prelude::{Matrix, Vector};
 use zmp_core::any::MAX_LINKS;
 use zmp_core::reaction::zmp_from_motion;
-use zmp_core::{BodyState, ChainState, Vec2, any_n};
+use zmp_core::{BodyState, ChainState, Sagittal, any_n};
 
 use super::Simulation;
 use crate::sample::Sample;
@@ -92,7 +92,7 @@ impl Simulation {
                     let v = rb.linvel();
                     let w = rb.angvel().y;
                     let c = rb.center_of_mass() - 0.5 * dt * v - ankle;
-                    let planar = |x: Vector| Vec2::new(x.x, x.z);
+                    let planar = |x: Vector| Sagittal::new(x.x, x.z);
                     BodyState {
                         joint: planar(rb.position().translation - ankle),
                         com: planar(c),
