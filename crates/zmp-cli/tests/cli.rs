@@ -117,6 +117,48 @@ fn usage_and_configuration_errors_exit_2_and_name_line_and_key() {
     let e = stderr(&o);
     let line = text.lines().position(|l| l.starts_with("dt =")).unwrap() + 1;
     assert!(e.contains(&format!(":{line}:6: `sim.dt`")), "{e}");
+
+    // zmp-core refuses a negative gain; the error points at the key of `[sim.controller]`.
+    let text = text.replace("dt = -0.001", "[sim.controller]\ngain = -1");
+    std::fs::write(&path, &text).unwrap();
+    let o = zmp(&["validate", path.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("gain = -1"))
+        .unwrap()
+        + 1;
+    assert!(
+        e.contains(&format!(":{line}:8: `sim.controller.gain`")) && e.contains("gain"),
+        "{e}"
+    );
+
+    // The F_T source is zmp-core's tagged table; the old flat keys are refused by name.
+    let text = text.replace(
+        "gain = -1",
+        "tangential_force = { kind = \"momentum_derivative\", cutoff = -5.0 }",
+    );
+    std::fs::write(&path, &text).unwrap();
+    let o = zmp(&["validate", path.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("`sim.controller.tangential_force.cutoff`"),
+        "{e}"
+    );
+    let text = text.replace(
+        "tangential_force = { kind = \"momentum_derivative\", cutoff = -5.0 }",
+        "tangential_cutoff = 30.0",
+    );
+    std::fs::write(&path, &text).unwrap();
+    let o = zmp(&["validate", path.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("`sim.controller.tangential_cutoff`") && e.contains("unknown field"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -151,7 +151,7 @@ impl Loaded {
             SimError::MissingJoint { .. } | SimError::MissingPoint { .. } => {
                 self.key_error("sim", e.to_string())
             }
-            SimError::Controller(_) => self.key_error("sim.controller", e.to_string()),
+            SimError::Controller(c) => self.key_error(controller_key(&c), e.to_string()),
             SimError::Physics(_) => Error::Simulation {
                 origin: self.origin.clone(),
                 source: e,
@@ -184,6 +184,22 @@ fn locate(text: &str, offset: usize, key: Option<String>) -> Location {
 
 /// The byte offset of the value (or table) of the dotted key `key` in TOML `text`, from the
 /// parser's spans; `None` if the key is not written in the text (a default).
+/// The scenario key of a setting zmp-core's controller refused (`sim.controller` when the
+/// settings have no single key for it).
+fn controller_key(e: &zmp_core::ConfigError) -> &'static str {
+    use zmp_core::ConfigError as C;
+    match e {
+        C::Gain => "sim.controller.gain",
+        C::Phi1 => "sim.controller.phi1",
+        C::SoleMargin => "sim.controller.sole_margin",
+        C::TorqueLimit => "sim.controller.torque_limit",
+        C::MinNormalForce => "sim.controller.min_normal_force",
+        C::Dt => "sim.dt",
+        C::Cutoff => "sim.controller.tangential_force.cutoff",
+        _ => "sim.controller",
+    }
+}
+
 fn span_of_key(text: &str, key: &str) -> Option<usize> {
     let root = DeTable::parse(text).ok()?;
     let mut span = root.span();

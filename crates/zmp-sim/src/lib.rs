@@ -48,9 +48,8 @@ mod world;
 
 pub use builtin::ResolvedModel;
 pub use config::{
-    AnkleControl, ControllerParams, Disturbance, EncoderConfig, FallConfig, FsrConfig,
-    GroundConfig, JointConfig, MotorConfig, SensorConfig, ServoConfig, SimConfig,
-    TangentialForceMode, Waveform, ZmpMode,
+    AnkleControl, Disturbance, EncoderConfig, FallConfig, FsrConfig, GroundConfig, JointConfig,
+    MotorConfig, SensorConfig, ServoConfig, SimConfig, Waveform, ZmpMode,
 };
 pub use error::SimError;
 pub use model::RobotModel;

@@ -201,3 +201,37 @@ fn misspelt_fields_are_refused() {
             .is_err()
     );
 }
+
+#[test]
+fn the_controller_table_is_zmp_cores_settings() {
+    use zmp_core::{ControllerSettings, TangentialForce};
+    let config: SimConfig = toml::from_str("").unwrap();
+    assert_eq!(config.controller, ControllerSettings::default());
+    let config: SimConfig = toml::from_str(
+        "[controller]\ngain = 5.0\nphi1 = 0.1\ntangential_force = { kind = \"zero\" }",
+    )
+    .unwrap();
+    assert_eq!(config.controller.gain, 5.0);
+    assert_eq!(config.controller.phi1, Some(0.1));
+    assert_eq!(config.controller.tangential_force, TangentialForce::Zero);
+    let again: SimConfig = toml::from_str(&toml::to_string(&config).unwrap()).unwrap();
+    assert_eq!(again, config);
+    let config: SimConfig = toml::from_str(
+        "[controller]\ntangential_force = { kind = \"momentum_derivative\", cutoff = 12.0 }",
+    )
+    .unwrap();
+    assert_eq!(
+        config.controller.tangential_force,
+        TangentialForce::MomentumDerivative { cutoff: 12.0 }
+    );
+    // The flat form of the old ControllerParams is refused.
+    assert!(toml::from_str::<SimConfig>("[controller]\ntangential_cutoff = 30.0").is_err());
+    assert!(toml::from_str::<SimConfig>("[controller]\ntangential_force = \"zero\"").is_err());
+
+    let mut config = common::leg();
+    config.controller.tangential_force = TangentialForce::MomentumDerivative { cutoff: 0.0 };
+    assert_eq!(
+        field_of(&error_of(config)),
+        "controller.tangential_force.cutoff"
+    );
+}

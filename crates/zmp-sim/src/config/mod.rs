@@ -10,13 +10,14 @@
 //! - [`waveform`]: [`Waveform`], signals of time;
 //! - [`joints`]: per-joint motor, friction, initial angle and servo ([`JointConfig`]);
 //! - [`sensors`]: FSR cells and encoders;
-//! - [`control`]: what drives the ankle, the momentum controller's parameters;
+//! - [`control`]: what drives the ankle;
 //! - [`scene`]: ground, disturbances, fall detection.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
+use zmp_core::{ControllerSettings, TangentialForce};
 
 pub mod control;
 pub mod joints;
@@ -24,7 +25,7 @@ pub mod scene;
 pub mod sensors;
 pub mod waveform;
 
-pub use control::{AnkleControl, ControllerParams, TangentialForceMode, ZmpMode};
+pub use control::{AnkleControl, ZmpMode};
 pub use joints::{JointConfig, MotorConfig, ServoConfig};
 pub use scene::{Disturbance, FallConfig, GroundConfig};
 pub use sensors::{EncoderConfig, FsrConfig, SensorConfig};
@@ -59,8 +60,12 @@ pub struct SimConfig {
     pub sensors: SensorConfig,
     /// What drives the ankle (joint 0, on the foot). Default `momentum`.
     pub ankle_control: AnkleControl,
-    /// The momentum controller's parameters.
-    pub controller: ControllerParams,
+    /// The momentum controller's parameters (zmp-core's settings, every key optional):
+    /// `gain`, `phi1`, `sole_margin`, `torque_limit`, `min_normal_force`,
+    /// `tangential_force = { kind = "momentum_derivative", cutoff = 30.0 }` or
+    /// `{ kind = "zero" }`. `phi1` defaults to the ankle height, `torque_limit` to the ankle
+    /// motor's limit.
+    pub controller: ControllerSettings<f64>,
     /// The momentum reference `K_ref`, N m s. Default constant 0.
     pub k_ref: Waveform,
     /// Scheduled disturbances. Default none.
@@ -82,7 +87,7 @@ impl Default for SimConfig {
             joints: BTreeMap::new(),
             sensors: SensorConfig::default(),
             ankle_control: AnkleControl::default(),
-            controller: ControllerParams::default(),
+            controller: ControllerSettings::default(),
             k_ref: Waveform::default(),
             disturbances: Vec::new(),
             fall: FallConfig::default(),
@@ -185,7 +190,9 @@ impl SimConfig {
         if let Some(limit) = c.torque_limit {
             positive("controller.torque_limit", limit)?;
         }
-        positive("controller.tangential_cutoff", c.tangential_cutoff)?;
+        if let TangentialForce::MomentumDerivative { cutoff } = c.tangential_force {
+            positive("controller.tangential_force.cutoff", cutoff)?;
+        }
         let servo = |field: &str, s: &ServoConfig| -> Result<(), crate::SimError> {
             non_negative(&format!("{field}.kp"), s.kp)?;
             non_negative(&format!("{field}.ki"), s.ki)?;

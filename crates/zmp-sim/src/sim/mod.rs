@@ -24,11 +24,11 @@ mod truth;
 use std::path::Path;
 
 use rapier3d_f64::prelude::Vector;
+use zmp_core::Calibration;
 use zmp_core::any::{AnyChain, AnyController, MAX_LINKS};
-use zmp_core::{Calibration, ControllerConfig, TangentialForce};
 
 use crate::SimError;
-use crate::config::{AnkleControl, SimConfig, TangentialForceMode};
+use crate::config::{AnkleControl, SimConfig};
 use crate::model::RobotModel;
 use crate::sample::{Event, EventKind, Sample, SimOutput};
 use crate::sensors::{Encoder, Fsr, Motor, Rng};
@@ -165,22 +165,9 @@ impl Simulation {
         } else {
             Calibration::identity()
         };
-        let phi1 = c.phi1.unwrap_or(model.ankle_height);
-        let controller_config = ControllerConfig {
-            gain: c.gain,
-            phi1,
-            sole_margin: c.sole_margin,
-            torque_limit: c.torque_limit.unwrap_or(motors[0].torque_limit()),
-            min_normal_force: c.min_normal_force,
-            dt,
-            tangential_force: match c.tangential_force {
-                TangentialForceMode::Zero => TangentialForce::Zero,
-                TangentialForceMode::MomentumDerivative => TangentialForce::MomentumDerivative {
-                    cutoff: c.tangential_cutoff,
-                },
-            },
-            calibration,
-        };
+        // phi1 defaults to the ankle height, the torque limit to the ankle motor's.
+        let controller_config = c.resolve(chain.foot(), dt, calibration, motors[0].torque_limit());
+        let phi1 = controller_config.phi1;
         let controller =
             AnyController::new(chain, controller_config).map_err(SimError::Controller)?;
 
