@@ -2,26 +2,16 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use serde::Deserialize;
+use zmp_core::any::{AnyChain, AnyController};
 use zmp_core::{
-    Calibration, ControllerConfig, MomentumController as Core, Status, TangentialForce, TickInput,
-    TickOutput,
+    Calibration, ControllerConfig, ControllerSettings, MomentumController as Core, Status,
+    TangentialForce, TickInput, TickOutput, any_n,
 };
 
 use crate::arrays::{DETACH_THRESHOLD, Rows, Width, broadcast, output, rows};
-use crate::errors;
-use crate::leg::{AnyChain, Leg};
-use crate::{each_n, map_n};
-
-/// A zmp-core controller of 1 to 6 joints.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum AnyController {
-    N1(Core<f64, 1>),
-    N2(Core<f64, 2>),
-    N3(Core<f64, 3>),
-    N4(Core<f64, 4>),
-    N5(Core<f64, 5>),
-    N6(Core<f64, 6>),
-}
+use crate::errors::{self, Kind};
+use crate::leg::Leg;
 
 fn tick<const N: usize>(
     c: &mut Core<f64, N>,
@@ -207,7 +197,8 @@ impl StepResult {
 ///
 /// `MomentumController(leg, *, gain, phi1, sole_margin, torque_limit, min_normal_force, dt,
 /// tangential_force, ft_cutoff, calibration_gain, calibration_offset)`; every keyword left out
-/// takes zmp-core's default for the leg (`ControllerConfig::for_chain`):
+/// takes zmp-core's default (`ControllerSettings::default`, resolved for the leg with a 1 ms
+/// tick and a 2 N m torque limit, as `ControllerConfig::for_chain`):
 ///
 /// - gain k (1/s), phi1 (m, depth of Psi below the ankle; default h), sole_margin (m),
 ///   torque_limit (N m), min_normal_force (N), dt (s, the tick period);
@@ -216,129 +207,84 @@ impl StepResult {
 /// - calibration_gain (N per raw unit) and calibration_offset (raw units), 4 each: the corner
 ///   cells' f_k = gain_k (raw_k - offset_k).
 ///
-/// A refused configuration raises `zmp.ConfigError` (a refused model `zmp.ModelError`).
+/// A refused configuration raises `zmp.ConfigError`, naming the keyword (a refused model
+/// `zmp.ModelError`).
 /// Pickling keeps the leg, the configuration and the F_T filter state: an unpickled
 /// controller ticks on exactly as the original.
 #[pyclass(module = "zmp")]
 pub struct MomentumController {
-    ctl: AnyController,
+    ctl: AnyController<f64>,
     leg: Py<Leg>,
 }
 
-fn parse_config(chain: &AnyChain, kw: &Bound<'_, PyDict>) -> PyResult<ControllerConfig<f64>> {
-    let mut cfg: ControllerConfig<f64> =
-        each_n!(chain, AnyChain, c => ControllerConfig::for_chain(c));
-    let num = |key: &str| -> PyResult<Option<f64>> {
-        match kw.get_item(key)? {
-            Some(v) if !v.is_none() => v
-                .extract::<f64>()
-                .map(Some)
-                .map_err(|_| errors::err(errors::Kind::Config, format!("{key} must be a number"))),
-            _ => Ok(None),
-        }
-    };
-    let four = |key: &str| -> PyResult<Option<[f64; 4]>> {
-        match kw.get_item(key)? {
-            Some(v) if !v.is_none() => {
-                let v: Vec<f64> = v.extract().map_err(|_| {
-                    errors::err(errors::Kind::Config, format!("{key} must be 4 numbers"))
-                })?;
-                v.try_into().map(Some).map_err(|_| {
-                    errors::err(errors::Kind::Config, format!("{key} must be 4 numbers"))
-                })
-            }
-            _ => Ok(None),
-        }
-    };
-    const KEYS: [&str; 10] = [
-        "gain",
-        "phi1",
-        "sole_margin",
-        "torque_limit",
-        "min_normal_force",
-        "dt",
-        "tangential_force",
-        "ft_cutoff",
-        "calibration_gain",
-        "calibration_offset",
-    ];
-    for key in kw.keys() {
-        let key: String = key.extract()?;
-        if !KEYS.contains(&key.as_str()) {
+/// The keywords of `MomentumController` (and the dict of its `config`): zmp-core's
+/// [`ControllerSettings`] with Python's flat form of the F_T source (`tangential_force`
+/// and `ft_cutoff`), plus the host's parts (`dt`, the calibration). `None` is "left out".
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Keywords {
+    gain: Option<f64>,
+    phi1: Option<f64>,
+    sole_margin: Option<f64>,
+    torque_limit: Option<f64>,
+    min_normal_force: Option<f64>,
+    dt: Option<f64>,
+    tangential_force: Option<Source>,
+    ft_cutoff: Option<f64>,
+    calibration_gain: Option<[f64; 4]>,
+    calibration_offset: Option<[f64; 4]>,
+}
+
+/// `tangential_force="momentum_derivative"` or `"zero"`.
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum Source {
+    MomentumDerivative,
+    Zero,
+}
+
+/// The configuration of the keywords `kw` for `chain`: zmp-core's settings with their
+/// defaults, resolved with the desktop tick period and torque limit when not given.
+fn parse_config(chain: &AnyChain<f64>, kw: &Bound<'_, PyDict>) -> PyResult<ControllerConfig<f64>> {
+    let kw: Keywords = errors::from_python(kw, Kind::Config, "controller")?;
+    let defaults = ControllerSettings::<f64>::default();
+    let tangential_force = match (kw.tangential_force, kw.ft_cutoff) {
+        (Some(Source::Zero), Some(_)) => {
             return Err(errors::err(
-                errors::Kind::Config,
-                format!(
-                    "unknown controller option `{key}` (known: {})",
-                    KEYS.join(", ")
-                ),
+                Kind::Config,
+                "ft_cutoff is only used with tangential_force=\"momentum_derivative\"",
             ));
         }
-    }
-    if let Some(v) = num("gain")? {
-        cfg.gain = v;
-    }
-    if let Some(v) = num("phi1")? {
-        cfg.phi1 = v;
-    }
-    if let Some(v) = num("sole_margin")? {
-        cfg.sole_margin = v;
-    }
-    if let Some(v) = num("torque_limit")? {
-        cfg.torque_limit = v;
-    }
-    if let Some(v) = num("min_normal_force")? {
-        cfg.min_normal_force = v;
-    }
-    if let Some(v) = num("dt")? {
-        cfg.dt = v;
-    }
-    let default_cutoff = match cfg.tangential_force {
-        TangentialForce::MomentumDerivative { cutoff } => cutoff,
-        TangentialForce::Zero => f64::NAN,
+        (Some(Source::Zero), None) => TangentialForce::Zero,
+        (_, Some(cutoff)) => TangentialForce::MomentumDerivative { cutoff },
+        (_, None) => TangentialForce::default(),
     };
-    let cutoff = num("ft_cutoff")?;
-    let mode: Option<String> =
-        match kw.get_item("tangential_force")? {
-            Some(v) if !v.is_none() => Some(v.extract().map_err(|_| {
-                errors::err(errors::Kind::Config, "tangential_force must be a string")
-            })?),
-            _ => None,
-        };
-    cfg.tangential_force = match mode.as_deref() {
-        None | Some("momentum_derivative") => TangentialForce::MomentumDerivative {
-            cutoff: cutoff.unwrap_or(default_cutoff),
-        },
-        Some("zero") => {
-            if cutoff.is_some() {
-                return Err(errors::err(
-                    errors::Kind::Config,
-                    "ft_cutoff is only used with tangential_force=\"momentum_derivative\"",
-                ));
-            }
-            TangentialForce::Zero
-        }
-        Some(other) => {
-            return Err(errors::err(
-                errors::Kind::Config,
-                format!(
-                    "tangential_force must be \"momentum_derivative\" or \"zero\", not {other:?}"
-                ),
-            ));
-        }
+    let settings = ControllerSettings {
+        gain: kw.gain.unwrap_or(defaults.gain),
+        phi1: kw.phi1,
+        sole_margin: kw.sole_margin.unwrap_or(defaults.sole_margin),
+        torque_limit: kw.torque_limit,
+        min_normal_force: kw.min_normal_force.unwrap_or(defaults.min_normal_force),
+        tangential_force,
     };
     let identity = Calibration::identity();
-    cfg.calibration = Calibration {
-        gain: four("calibration_gain")?.unwrap_or(identity.gain),
-        offset: four("calibration_offset")?.unwrap_or(identity.offset),
+    let calibration = Calibration {
+        gain: kw.calibration_gain.unwrap_or(identity.gain),
+        offset: kw.calibration_offset.unwrap_or(identity.offset),
     };
-    Ok(cfg)
+    Ok(settings.resolve(
+        chain.foot(),
+        kw.dt.unwrap_or(ControllerConfig::<f64>::DESKTOP_DT),
+        calibration,
+        ControllerConfig::<f64>::DESKTOP_TORQUE_LIMIT,
+    ))
 }
 
 impl MomentumController {
     fn build(leg: Py<Leg>, kw: &Bound<'_, PyDict>) -> PyResult<Self> {
         let chain = leg.get().chain;
         let cfg = parse_config(&chain, kw)?;
-        let ctl = map_n!(chain, AnyChain => AnyController, c => Core::new(c, cfg).map_err(errors::config)?);
+        let ctl = AnyController::new(chain, cfg).map_err(errors::config)?;
         Ok(Self { ctl, leg })
     }
 
@@ -347,7 +293,7 @@ impl MomentumController {
     }
 
     fn core_config(&self) -> ControllerConfig<f64> {
-        *each_n!(&self.ctl, AnyController, c => c.config())
+        *self.ctl.config()
     }
 }
 
@@ -380,7 +326,7 @@ impl MomentumController {
             previous_momentum: previous,
             tangential_force: value,
         };
-        each_n!(&mut this.ctl, AnyController, c => c.set_filter_state(state));
+        this.ctl.set_filter_state(state);
         Ok(this)
     }
 
@@ -415,7 +361,7 @@ impl MomentumController {
 
     /// Forgets the F_T filter state, as after power-up.
     fn reset(&mut self) {
-        each_n!(&mut self.ctl, AnyController, c => c.reset());
+        self.ctl.reset();
     }
 
     /// One control tick (paper eq. 14). q (rad) and qd (rad/s): the n encoder angles and
@@ -439,7 +385,7 @@ impl MomentumController {
                 "step() takes one tick: q, qd of shape (n,) and corner_forces of shape (4,); use run() for a trajectory",
             ));
         }
-        let out = each_n!(&mut self.ctl, AnyController, c => tick(c, &q, &qd, &f, k_ref, 0));
+        let out = any_n!(&mut self.ctl, c => tick(c, &q, &qd, &f, k_ref, 0));
         Ok(out.into())
     }
 
@@ -481,7 +427,7 @@ impl MomentumController {
                 .zip(status.iter_mut())
                 .enumerate()
             {
-                let o = each_n!(&mut ctl, AnyController, c => tick(c, &q, &qd, &f, k.scalar(i), i));
+                let o = any_n!(&mut ctl, c => tick(c, &q, &qd, &f, k.scalar(i), i));
                 chunk.copy_from_slice(&o.values());
                 *s = o.status.bits();
             }
@@ -508,7 +454,7 @@ impl MomentumController {
         let py = slf.py();
         let this = slf.borrow();
         let ctor = py.get_type::<Self>().getattr("_from_state")?;
-        let state = each_n!(&this.ctl, AnyController, c => c.filter_state());
+        let state = this.ctl.filter_state();
         let args = PyTuple::new(
             py,
             [

@@ -2,22 +2,12 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use zmp_core::dynamics::FixedFootRig as Core;
+use zmp_core::any::AnyRig;
+use zmp_core::any_n;
 
 use crate::arrays::{Width, output, rows};
 use crate::errors;
-use crate::leg::{AnyChain, Leg};
-use crate::{each_n, map_n};
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum AnyRig {
-    N1(Core<f64, 1>),
-    N2(Core<f64, 2>),
-    N3(Core<f64, 3>),
-    N4(Core<f64, 4>),
-    N5(Core<f64, 5>),
-    N6(Core<f64, 6>),
-}
+use crate::leg::Leg;
 
 /// The leg standing on a fixed, flat foot under joint torques held between ticks
 /// (zmp-core's `dynamics::FixedFootRig`: tau = M(q) qdd + b(q, qd), RK4 integration). Its
@@ -28,16 +18,17 @@ enum AnyRig {
 /// torques tau applied now (N m, default 0), each of shape (n,).
 #[pyclass(module = "zmp")]
 pub struct FixedFootRig {
-    rig: AnyRig,
+    rig: AnyRig<f64>,
     leg: Py<Leg>,
 }
 
-fn vector(rig: &AnyRig, which: u8) -> Vec<f64> {
-    each_n!(rig, AnyRig, r => match which {
-        0 => r.q.to_vec(),
-        1 => r.qd.to_vec(),
-        _ => r.tau.to_vec(),
-    })
+fn vector(rig: &AnyRig<f64>, which: u8) -> Vec<f64> {
+    match which {
+        0 => rig.q(),
+        1 => rig.qd(),
+        _ => rig.tau(),
+    }
+    .to_vec()
 }
 
 impl FixedFootRig {
@@ -53,11 +44,14 @@ impl FixedFootRig {
                 self.n()
             )));
         }
-        each_n!(&mut self.rig, AnyRig, rig => match which {
-            0 => rig.q = r.arr(0),
-            1 => rig.qd = r.arr(0),
-            _ => rig.tau = r.arr(0),
-        });
+        let target = match which {
+            0 => self.rig.q_mut(),
+            1 => self.rig.qd_mut(),
+            _ => self.rig.tau_mut(),
+        };
+        for (t, v) in target.iter_mut().zip(r.row(0)) {
+            *t = *v;
+        }
         Ok(())
     }
 }
@@ -73,8 +67,7 @@ impl FixedFootRig {
         tau: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let chain = leg.get().chain;
-        let rig =
-            map_n!(chain, AnyChain => AnyRig, c => Core::at_rest(c, core::array::from_fn(|_| 0.0)));
+        let rig = AnyRig::at_rest(chain, &vec![0.0; chain.n()]);
         let mut this = Self { rig, leg };
         this.set(q, 0, "q")?;
         if let Some(qd) = qd.filter(|v| !v.is_none()) {
@@ -125,7 +118,7 @@ impl FixedFootRig {
     /// (m, eqs. 3–4; NaN if the foot would lift off) and `corner_forces` (N, (4,)).
     fn read<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let n = self.n();
-        let reading = each_n!(&self.rig, AnyRig, r => r.read().map(|s| (
+        let reading = any_n!(&self.rig, r => r.read().map(|s| (
             s.joints.q.to_vec(), s.joints.qd.to_vec(), s.joints.qdd.to_vec(),
             s.reaction, s.zmp, s.corner_forces,
         )));
@@ -158,7 +151,7 @@ impl FixedFootRig {
                 "dt must be finite and > 0, not {dt}"
             )));
         }
-        let ok = each_n!(&mut self.rig, AnyRig, r => r.advance(t.arr(0), dt, substeps));
+        let ok = any_n!(&mut self.rig, r => r.advance(t.arr(0), dt, substeps));
         if ok {
             Ok(())
         } else {

@@ -92,6 +92,34 @@ def test_bad_models(edit):
         zmp.Leg.from_dict(d)
 
 
+def test_model_errors_name_the_key():
+    d = _desktop_dict()
+    d["foot"]["com"] = "abc"
+    with pytest.raises(zmp.ModelError, match=r"foot\.com"):
+        zmp.Leg.from_dict(d)
+    d = _desktop_dict()
+    d["links"][1]["mass"] = "heavy"
+    with pytest.raises(zmp.ModelError, match=r"links\[1\]\.mass"):
+        zmp.Leg.from_dict(d)
+    d = _desktop_dict()
+    d["foot"]["colour"] = "red"
+    with pytest.raises(zmp.ModelError, match="colour"):
+        zmp.Leg.from_dict(d)
+    d = _desktop_dict()
+    links = [dict(d["links"][0], joint=(0.0,)), d["links"][1]]
+    with pytest.raises(zmp.ModelError, match=r"links\[0\]\.joint"):
+        zmp.Leg(d["foot"], links)
+
+
+def test_config_errors_name_the_keyword():
+    with pytest.raises(zmp.ConfigError, match="gian"):
+        zmp.MomentumController(zmp.Leg.desktop(), gian=1.0)
+    with pytest.raises(zmp.ConfigError, match="gain"):
+        zmp.MomentumController(zmp.Leg.desktop(), gain="high")
+    with pytest.raises(zmp.ConfigError, match="calibration_offset"):
+        zmp.MomentumController(zmp.Leg.desktop(), calibration_offset=[0.0, 0.0])
+
+
 @pytest.mark.parametrize(
     "kw",
     [
