@@ -386,3 +386,127 @@ fn interrupt_leaves_a_finished_log() {
         .expect("finished and indexed");
     assert!(summary.stats.unwrap().message_count > 0);
 }
+
+/// The metadata record of a log, as a map.
+fn metadata_of(bytes: &[u8]) -> std::collections::BTreeMap<String, String> {
+    let summary = mcap::Summary::read(bytes).unwrap().expect("indexed");
+    let mut out = std::collections::BTreeMap::new();
+    for index in &summary.metadata_indexes {
+        out.extend(mcap::read::metadata(bytes, index).unwrap().metadata);
+    }
+    out
+}
+
+/// Provenance: the log names its model as the scenario does (`builtin:leg`, or a path
+/// relative to the scenario), never an absolute path of this machine, so the same scenario
+/// and seed write byte-identical logs wherever the scenario, the model and the working
+/// directory are.
+#[test]
+fn the_same_scenario_writes_the_same_bytes_from_any_directory() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let mut logs = Vec::new();
+    for dir in [a.path(), b.path()] {
+        // A user's scenario with its own copy of the model next to it.
+        std::fs::create_dir_all(dir.join("robot")).unwrap();
+        let urdf = zmp_sim::builtin::find("builtin:leg").unwrap().urdf;
+        std::fs::write(dir.join("robot/my_leg.urdf"), urdf).unwrap();
+        let path = short_scenario(dir, "");
+        let text = std::fs::read_to_string(&path)
+            .unwrap()
+            .replace("builtin:leg", "robot/my_leg.urdf");
+        std::fs::write(&path, text).unwrap();
+        let o = zmp(&["run", "short.toml", "-o", "x.mcap", "--no-plots"], dir);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        // A built-in scenario, run from this directory.
+        let o = zmp(&["run", "taps", "-o", "taps.mcap", "--no-plots"], dir);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        logs.push((
+            std::fs::read(dir.join("x.mcap")).unwrap(),
+            std::fs::read(dir.join("taps.mcap")).unwrap(),
+        ));
+    }
+    assert!(logs[0].0 == logs[1].0, "a user scenario: same bytes");
+    assert!(logs[0].1 == logs[1].1, "a built-in scenario: same bytes");
+    let user = metadata_of(&logs[0].0);
+    assert_eq!(user["model"], "robot/my_leg.urdf");
+    assert_eq!(user["joints"], "ankle,knee");
+    assert_eq!(user["zmp_version"], env!("CARGO_PKG_VERSION"));
+    let builtin = metadata_of(&logs[0].1);
+    assert_eq!(builtin["model"], "builtin:leg");
+    assert_eq!(builtin["source"], "builtin:taps");
+    for (bytes, dir) in [(&logs[0].0, a.path()), (&logs[0].1, a.path())] {
+        let text = String::from_utf8_lossy(bytes);
+        for absolute in [
+            dir.to_str().unwrap(),
+            env!("CARGO_MANIFEST_DIR"),
+            std::env::temp_dir().to_str().unwrap(),
+        ] {
+            assert!(!text.contains(absolute), "the log names {absolute}");
+        }
+    }
+}
+
+/// The 3-joint leg runs from a scenario that names only the model and a duration; its
+/// `/tf` carries the four link frames (world → foot → shank → thigh → trunk) and `/joints`
+/// one object per URDF joint.
+#[test]
+fn a_three_joint_leg_runs_with_defaults() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("leg3.toml");
+    std::fs::write(
+        &path,
+        "[scenario]\nname = \"leg3-defaults\"\n\n[expect]\nfell = false\n\n[sim]\nmodel = \"builtin:leg3\"\nduration = 1.0\n",
+    )
+    .unwrap();
+    let o = zmp(
+        &[
+            "run",
+            "leg3.toml",
+            "-o",
+            "leg3.mcap",
+            "--plots",
+            "plots",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["summary"]["fell"], false);
+    let bytes = std::fs::read(dir.path().join("leg3.mcap")).unwrap();
+    let (mut frames, mut joints) = (None, None);
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        match m.channel.topic.as_str() {
+            "/tf" if frames.is_none() => frames = Some(v),
+            "/joints" if joints.is_none() => joints = Some(v),
+            _ => {}
+        }
+    }
+    let pairs: Vec<(String, String)> = frames.unwrap()["transforms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            (
+                t["parent_frame_id"].as_str().unwrap().to_owned(),
+                t["child_frame_id"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect();
+    let expected: Vec<(String, String)> = [
+        ("world", "foot"),
+        ("foot", "shank"),
+        ("shank", "thigh"),
+        ("thigh", "trunk"),
+    ]
+    .iter()
+    .map(|(p, c)| ((*p).to_owned(), (*c).to_owned()))
+    .collect();
+    assert_eq!(pairs, expected);
+    let joints = joints.unwrap();
+    let names: Vec<&String> = joints.as_object().unwrap().keys().collect();
+    assert_eq!(names, ["ankle", "hip", "knee"], "one object per joint");
+    assert!(dir.path().join("plots/fig09_joint_angles.png").exists());
+}

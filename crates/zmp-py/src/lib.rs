@@ -12,6 +12,7 @@
 //! - [`controller::MomentumController`]: eq. 14 with gain `k`, per tick or over arrays.
 //! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
 //! - [`sim::run_scenario`]: a scenario in the rapier simulation, exactly as `zmp run`.
+//! - [`signals::signals`]: the signal table, the names of `run_scenario`'s samples.
 //!
 //! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
 
@@ -20,6 +21,7 @@ mod controller;
 mod errors;
 mod leg;
 mod rig;
+mod signals;
 mod sim;
 
 use pyo3::prelude::*;
@@ -61,6 +63,7 @@ fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DETACH_THRESHOLD", arrays::DETACH_THRESHOLD)?;
     m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(sim::builtin_scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(signals::signals, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

@@ -20,6 +20,7 @@ z = -h. SI units throughout.
 - ``FixedFootRig``: the analytic leg on a fixed foot, to close the loop without a simulator.
 - ``run_scenario``: a TOML scenario (dict, text, path or built-in name) in the rapier
   simulation exactly as ``zmp run`` runs it; every signal back as numpy arrays.
+- ``signals``: the signal table: the name, unit and description of every sample column.
 - ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
   ``ModelError``, ``InputError`` (each also a ``ValueError``), ``SimulationError`` (also a
   ``RuntimeError``) and ``FileError`` (also an ``OSError``).
@@ -45,6 +46,7 @@ from ._zmp import (
     __version__,
     builtin_scenarios,
     run_scenario,
+    signals,
 )
 
 #: The status flags of a controller tick, as an ``enum.IntFlag`` built from zmp-core's bits:
@@ -77,4 +79,5 @@ __all__ = [
     "__version__",
     "builtin_scenarios",
     "run_scenario",
+    "signals",
 ]

@@ -243,3 +243,10 @@ def run_scenario(
 def builtin_scenarios() -> List[Tuple[str, str]]:
     """The built-in scenarios as (name, description) pairs, as ``zmp list`` prints them."""
     ...
+
+def signals(joint_names: Sequence[str]) -> List[Dict[str, str]]:
+    """The logged signals of a model with these joint names (URDF names in chain order, e.g.
+    ``run["joint_names"]``), one dict per column: ``path`` (the key in ``samples``, the MCAP
+    message path without its leading slash: ``momentum.true``, ``joints.knee.angle``,
+    ``corner_forces.raw[0]``), ``topic``, ``field``, ``unit``, ``description`` and ``kind``
+    (``float``, ``integer`` or ``boolean``)."""
