@@ -10,7 +10,7 @@
 //! above the foot), so a model lives in a `static` and the controller tick runs on a
 //! microcontroller.
 //!
-//! ## Convention (see `DESIGN.md`)
+//! ## Convention (see `docs/CONVENTIONS.md` in the repository)
 //! REP-103: x forward, y left, z up; motion in the sagittal x–z plane; pitch angles, rates,
 //! torques and angular momenta about **+y** (a positive pitch tilts an upright link forward).
 //! The paper's counter-clockwise quantities are our *negative* about-+y ones. The origin of the

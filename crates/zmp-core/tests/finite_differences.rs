@@ -1,5 +1,5 @@
 //! Finite differences along smooth trajectories: the kinematics' velocities and accelerations,
-//! the momentum balance `dK_Psi/dt = g sum m x - p F_N + (phi1 - h) F_T` (DESIGN.md, paper eq.
+//! the momentum balance `dK_Psi/dt = g sum m x - p F_N + (phi1 - h) F_T` (docs/CONVENTIONS.md, paper eq.
 //! 12 in our sign) with `p` from the ZMP-from-motion function, and Newton's law for `F_T`, `F_N`.
 //! All in f64 to 1e-6 relative.
 
