@@ -101,7 +101,9 @@ def test_dict_text_and_path_give_the_same_samples(scenario_file):
 
 def test_builtins_are_listed_and_run():
     names = [n for n, _ in zmp.builtin_scenarios()]
-    assert names == ["zmp-sawtooth", "momentum-zero", "taps", "momentum-step", "stiff-ankle-baseline"]
+    assert names == [
+        "zmp-sawtooth", "momentum-zero", "taps", "momentum-step", "stiff-ankle-baseline", "leg3-swing",
+    ]
 
 
 def test_bad_scenarios_raise_config_error():
