@@ -408,7 +408,7 @@ fn the_same_scenario_writes_the_same_bytes_from_any_directory() {
     for dir in [a.path(), b.path()] {
         // A user's scenario with its own copy of the model next to it.
         std::fs::create_dir_all(dir.join("robot")).unwrap();
-        let urdf = zmp_sim::builtin::find("builtin:leg").unwrap().urdf;
+        let urdf = zmp_sim::builtin::find("builtin:leg").unwrap().text;
         std::fs::write(dir.join("robot/my_leg.urdf"), urdf).unwrap();
         let path = short_scenario(dir, "");
         let text = std::fs::read_to_string(&path)

@@ -8,35 +8,16 @@
 /// The prefix of a built-in scenario's origin (`builtin:taps`).
 pub const BUILTIN_PREFIX: &str = zmp_sim::builtin::PREFIX;
 
-/// A file compiled into the library.
-#[derive(Clone, Copy, Debug)]
-pub struct Asset {
-    /// The name it is known by (`taps`, `leg`).
-    pub name: &'static str,
-    /// The file name it had in the source tree (`taps.toml`, `leg.urdf`).
-    pub file_name: &'static str,
-    /// Its text.
-    pub text: &'static str,
-}
-
-macro_rules! scenario {
-    ($name:literal) => {
-        Asset {
-            name: $name,
-            file_name: concat!($name, ".toml"),
-            text: include_str!(concat!("../builtin/scenarios/", $name, ".toml")),
-        }
-    };
-}
+pub use zmp_sim::builtin::Embedded as Asset;
 
 /// The built-in scenarios, in the order `zmp list` shows them.
 pub const SCENARIOS: &[Asset] = &[
-    scenario!("zmp-sawtooth"),
-    scenario!("momentum-zero"),
-    scenario!("taps"),
-    scenario!("momentum-step"),
-    scenario!("stiff-ankle-baseline"),
-    scenario!("leg3-swing"),
+    zmp_sim::embed!("../builtin/scenarios", "zmp-sawtooth", "toml"),
+    zmp_sim::embed!("../builtin/scenarios", "momentum-zero", "toml"),
+    zmp_sim::embed!("../builtin/scenarios", "taps", "toml"),
+    zmp_sim::embed!("../builtin/scenarios", "momentum-step", "toml"),
+    zmp_sim::embed!("../builtin/scenarios", "stiff-ankle-baseline", "toml"),
+    zmp_sim::embed!("../builtin/scenarios", "leg3-swing", "toml"),
 ];
 
 /// The scenario `zmp run` runs without an argument.

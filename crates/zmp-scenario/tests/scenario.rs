@@ -102,7 +102,7 @@ fn models_resolve_as_builtins_or_relative_to_the_scenario() {
     std::fs::create_dir(dir.path().join("urdf")).unwrap();
     std::fs::write(
         dir.path().join("urdf/robot.urdf"),
-        zmp_sim::builtin::find("builtin:leg3").unwrap().urdf,
+        zmp_sim::builtin::find("builtin:leg3").unwrap().text,
     )
     .unwrap();
     let path = dir.path().join("s.toml");

@@ -12,33 +12,41 @@ use crate::model::RobotModel;
 /// The prefix of a built-in model reference.
 pub const PREFIX: &str = "builtin:";
 
-/// A URDF compiled into the simulator.
+/// A text file compiled into a library: a built-in model here, a built-in scenario in
+/// zmp-scenario.
 #[derive(Clone, Copy, Debug)]
-pub struct BuiltinModel {
+pub struct Embedded {
     /// The name it is referred to by (`leg` in `builtin:leg`).
     pub name: &'static str,
     /// Its file name in the source tree (`leg.urdf`).
     pub file_name: &'static str,
-    /// The URDF text.
-    pub urdf: &'static str,
+    /// Its text.
+    pub text: &'static str,
 }
 
-macro_rules! builtin {
-    ($name:literal) => {
-        BuiltinModel {
+/// `Embedded { name, file_name: "<name>.<ext>", text }` of the file `<dir>/<name>.<ext>`,
+/// relative to the source file that expands it.
+#[macro_export]
+macro_rules! embed {
+    ($dir:literal, $name:literal, $ext:literal) => {
+        $crate::builtin::Embedded {
             name: $name,
-            file_name: concat!($name, ".urdf"),
-            urdf: include_str!(concat!("../models/", $name, ".urdf")),
+            file_name: concat!($name, ".", $ext),
+            text: include_str!(concat!($dir, "/", $name, ".", $ext)),
         }
     };
 }
 
 /// The built-in models: the paper's desktop leg (Fig. 8), a 3-joint leg (ankle, knee, hip)
 /// and the pendulum rig (Fig. 3).
-pub const MODELS: &[BuiltinModel] = &[builtin!("leg"), builtin!("leg3"), builtin!("pendulum")];
+pub const MODELS: &[Embedded] = &[
+    embed!("../models", "leg", "urdf"),
+    embed!("../models", "leg3", "urdf"),
+    embed!("../models", "pendulum", "urdf"),
+];
 
 /// The built-in model of `builtin:<name>`, if `reference` is one.
-pub fn find(reference: &str) -> Option<&'static BuiltinModel> {
+pub fn find(reference: &str) -> Option<&'static Embedded> {
     let name = reference.strip_prefix(PREFIX)?;
     MODELS.iter().find(|m| m.name == name)
 }
@@ -76,8 +84,8 @@ pub fn resolve(reference: &Path, base: Option<&Path>) -> Result<ResolvedModel, S
             reason: format!("is not a built-in model (there are: {})", names()),
         })?;
         return Ok(ResolvedModel {
-            model: RobotModel::from_urdf_str(m.urdf, reference)?,
-            urdf: Cow::Borrowed(m.urdf),
+            model: RobotModel::from_urdf_str(m.text, reference)?,
+            urdf: Cow::Borrowed(m.text),
             file_name: m.file_name.to_owned(),
             reference: text.into_owned(),
         });
