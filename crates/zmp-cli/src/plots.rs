@@ -12,11 +12,19 @@ use zmp_scenario::log::Series;
 use zmp_sim::signals::SignalId;
 
 const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-const COLORS: [RGBColor; 4] = [
+/// The tab10 palette: enough distinct colours for the 2 × 6 lines of a 6-joint leg's angle
+/// figure before one repeats (2 × 6 > 10: the last two share with the first two).
+const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
 ];
 
 fn register_font() {
