@@ -1,0 +1,157 @@
+//! Reading a log back: [`Series`], the columns of a run by the signal table's paths, from an
+//! MCAP file written by [`super::Log`] or from samples in memory.
+
+use std::{collections::BTreeMap, path::Path};
+
+use serde_json::Value;
+use zmp_sim::{Event, Sample, signals};
+
+use super::EVENT_TOPIC;
+use crate::error::{Error, Result};
+
+/// Time series read back from a log (or taken from samples in memory), by the signal
+/// table's column paths (`momentum.true`, `joints.knee.angle`, `corner_forces.raw[0]`).
+pub struct Series {
+    /// Time of each tick, s.
+    pub time: Vec<f64>,
+    /// Values per column path, aligned with `time`.
+    pub columns: BTreeMap<String, Vec<f64>>,
+    /// The model's joint names, in chain order.
+    pub joint_names: Vec<String>,
+    /// Events as `(time, kind)`.
+    pub events: Vec<(f64, String)>,
+    /// The metadata record `zmp`.
+    pub metadata: BTreeMap<String, String>,
+}
+
+/// The flat column path of every leaf of a message on `topic`, by the signal table's rule:
+/// `<topic without slash>.<key>.<key>` for objects, `<field>[k]` for arrays.
+fn flatten(prefix: &str, value: &Value, out: &mut Vec<(String, f64)>) {
+    match value {
+        Value::Object(m) => {
+            for (k, v) in m {
+                flatten(&format!("{prefix}.{k}"), v, out);
+            }
+        }
+        Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                flatten(&format!("{prefix}[{i}]"), v, out);
+            }
+        }
+        Value::Bool(b) => out.push((prefix.to_owned(), f64::from(u8::from(*b)))),
+        other => out.push((prefix.to_owned(), other.as_f64().unwrap_or(f64::NAN))),
+    }
+}
+
+impl Series {
+    /// The column `id` for joint or corner `index` (0 for a scalar); an error names the
+    /// column if the series does not hold it (a plot never draws an empty line silently).
+    pub fn col(&self, id: signals::SignalId, index: usize) -> Result<&[f64]> {
+        let path = id.path(&self.joint_names, index).unwrap_or_default();
+        self.columns
+            .get(&path)
+            .map(Vec::as_slice)
+            .ok_or_else(|| Error::Log {
+                path: std::path::PathBuf::from(self.metadata.get("scenario").map_or("", |s| s)),
+                message: format!("no signal `{path}` ({id:?}, index {index}) in the series"),
+            })
+    }
+
+    /// From samples in memory, with the column paths the log uses.
+    pub fn from_samples(
+        samples: &[Sample],
+        events: &[Event],
+        joint_names: &[String],
+        metadata: BTreeMap<String, String>,
+    ) -> Self {
+        let columns = signals::columns(joint_names)
+            .into_iter()
+            .map(|c| {
+                let values = samples.iter().map(|s| c.read(s)).collect();
+                (c.path, values)
+            })
+            .collect();
+        let events = events
+            .iter()
+            .map(|e| {
+                (
+                    e.time,
+                    serde_json::to_value(e)
+                        .ok()
+                        .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(str::to_owned)))
+                        .unwrap_or_default(),
+                )
+            })
+            .collect();
+        Self {
+            time: samples.iter().map(|s| s.time).collect(),
+            columns,
+            joint_names: joint_names.to_vec(),
+            events,
+            metadata,
+        }
+    }
+
+    /// Reads a log written by [`Log`].
+    pub fn read(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let bad = |e: mcap::McapError| Error::Log {
+            path: path.to_path_buf(),
+            message: format!("not a readable MCAP file: {e}"),
+        };
+        let topics = signals::topics();
+        let mut columns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+        let mut time = Vec::new();
+        let mut events = Vec::new();
+        let mut joint_names: Vec<String> = Vec::new();
+        for message in mcap::MessageStream::new(&bytes).map_err(bad)? {
+            let m = message.map_err(bad)?;
+            let topic = m.channel.topic.as_str();
+            let Ok(value) = serde_json::from_slice::<Value>(&m.data) else {
+                continue;
+            };
+            if topic == EVENT_TOPIC {
+                let kind = value
+                    .get("kind")
+                    .and_then(Value::as_str)
+                    .unwrap_or_default()
+                    .to_owned();
+                events.push((m.log_time as f64 * 1e-9, kind));
+            } else if topics.contains(&topic) {
+                if Some(&topic) == topics.first() {
+                    time.push(m.log_time as f64 * 1e-9);
+                }
+                if topic == "/joints" && joint_names.is_empty() {
+                    if let Value::Object(j) = &value {
+                        joint_names = j.keys().cloned().collect();
+                    }
+                }
+                let mut leaves = Vec::new();
+                flatten(topic.trim_start_matches('/'), &value, &mut leaves);
+                for (k, v) in leaves {
+                    columns.entry(k).or_default().push(v);
+                }
+            }
+        }
+        let summary = mcap::Summary::read(&bytes).map_err(bad)?;
+        let mut metadata = BTreeMap::new();
+        if let Some(summary) = summary {
+            for index in &summary.metadata_indexes {
+                if let Ok(m) = mcap::read::metadata(&bytes, index) {
+                    metadata.extend(m.metadata);
+                }
+            }
+        }
+        // The chain order of the joints is in the metadata (JSON objects are unordered).
+        if let Some(order) = metadata.get("joints") {
+            joint_names = order.split(',').map(str::to_owned).collect();
+        }
+        Ok(Self {
+            time,
+            columns,
+            joint_names,
+            events,
+            metadata,
+        })
+    }
+}
