@@ -30,7 +30,7 @@ mod vectors;
 
 /// The recorded closed-loop inputs, in `T`.
 fn inputs<T: Real>() -> Vec<TickInput<T, 2>> {
-    let f = |b: u32| T::lit(f32::from_bits(b) as f64);
+    let f = |b: u32| T::lit(f64::from(f32::from_bits(b)));
     vectors::INPUTS[..vectors::CLOSED_LOOP_TICKS]
         .iter()
         .map(|r| TickInput {
@@ -66,7 +66,7 @@ fn cycle<X, R>(c: &mut Criterion, name: &str, items: &[X], mut f: impl FnMut(&X)
                 i = 0;
             }
             r
-        })
+        });
     });
 }
 

@@ -46,7 +46,7 @@ fn bench(c: &mut Criterion) {
                 sim
             },
             BatchSize::PerIteration,
-        )
+        );
     });
     group.finish();
 }

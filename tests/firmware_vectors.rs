@@ -39,7 +39,7 @@ impl Noise {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 17;
         self.0 ^= self.0 << 5;
-        self.0 as f64 / 2_147_483_648.0 - 1.0
+        f64::from(self.0) / 2_147_483_648.0 - 1.0
     }
 }
 
@@ -96,7 +96,7 @@ fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
         };
         let out = ctl.tick(&input);
         rows.push((input, out));
-        tau = [out.ankle_torque as f64, knee_servo(t, q[1], qd[1])];
+        tau = [f64::from(out.ankle_torque), knee_servo(t, q[1], qd[1])];
         let h = DT / SUBSTEPS as f64;
         for _ in 0..SUBSTEPS {
             let qdd = dynamics::forward_dynamics(&chain, &q, &qd, &tau).expect("definite");
@@ -229,10 +229,10 @@ fn render(rows: &[(TickInput<f32, 2>, TickOutput<f32>)]) -> String {
 
 #[test]
 fn firmware_vectors_are_current() {
+    use zmp_core::Status;
     let rows = generate();
     // The sequence exercises every path it claims to.
     let statuses: Vec<_> = rows.iter().map(|(_, o)| o.status).collect();
-    use zmp_core::Status;
     for flag in [
         Status::CLAMPED,
         Status::SATURATED,

@@ -14,7 +14,7 @@ use zmp_core::{ControllerConfig, MomentumController, Real, TickInput, reference:
 mod vectors;
 
 fn inputs<T: Real>() -> Vec<TickInput<T, 2>> {
-    let f = |b: u32| T::lit(f32::from_bits(b) as f64);
+    let f = |b: u32| T::lit(f64::from(f32::from_bits(b)));
     vectors::INPUTS
         .iter()
         .map(|r| TickInput {

@@ -297,9 +297,7 @@ fn run_writes_a_log_that_matches_the_simulation() {
         for ext in ["png", "svg"] {
             let p = dir.path().join("plots").join(format!("{fig}.{ext}"));
             assert!(
-                std::fs::metadata(&p)
-                    .map(|m| m.len() > 1000)
-                    .unwrap_or(false),
+                std::fs::metadata(&p).is_ok_and(|m| m.len() > 1000),
                 "{}",
                 p.display()
             );
@@ -407,10 +405,7 @@ fn interrupt_leaves_a_finished_log() {
         .unwrap();
     let log = dir.path().join("int.mcap");
     let start = std::time::Instant::now();
-    while std::fs::metadata(&log)
-        .map(|m| m.len() < 100_000)
-        .unwrap_or(true)
-    {
+    while std::fs::metadata(&log).map_or(true, |m| m.len() < 100_000) {
         assert!(start.elapsed().as_secs() < 120, "the run never got going");
         std::thread::sleep(std::time::Duration::from_millis(50));
     }

@@ -105,7 +105,7 @@ pub fn center_of_pressure<T: Real>(
     forces: &[T; 4],
     min_normal_force: T,
 ) -> CopReading<T> {
-    if !forces.iter().all(|f| f.is_finite()) {
+    if !forces.iter().all(|v| v.is_finite()) {
         return CopReading::Invalid;
     }
     let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
@@ -116,7 +116,7 @@ pub fn center_of_pressure<T: Real>(
         my += f * c.y;
     }
     // `max` returns the other operand for a NaN minimum, so the threshold is never NaN.
-    if total < min_normal_force.max(T::lit(f32::MIN_POSITIVE as f64)) {
+    if total < min_normal_force.max(T::lit(f64::from(f32::MIN_POSITIVE))) {
         return CopReading::Unloaded {
             normal_force: total,
         };

@@ -119,12 +119,13 @@ fn reduce_large(x: f32) -> (i32, f32) {
     let (k, o) = (p / 32, p % 32);
     let w = match TWO_OVER_PI.get(k..k + 4) {
         Some(&[a, b, c, d]) => {
-            let big = (a as u128) << 96 | (b as u128) << 64 | (c as u128) << 32 | d as u128;
+            let big =
+                u128::from(a) << 96 | u128::from(b) << 64 | u128::from(c) << 32 | u128::from(d);
             (big << o) >> 32
         }
         _ => 0, // unreachable: e <= 254 gives k <= 4
     };
-    let fixed = ((m as u128 * w) >> 32) as u64; // x 2/pi mod 4, 62 fraction bits
+    let fixed = ((u128::from(m) * w) >> 32) as u64; // x 2/pi mod 4, 62 fraction bits
     let n = fixed.wrapping_add(1 << 61) >> 62;
     let r = fixed.wrapping_sub(n << 62) as i64 as f32 * PIO2_2POW_M62;
     if x < 0.0 {
@@ -146,13 +147,13 @@ mod tests {
         for i in 0..=n {
             let x = (-range + 2.0 * range * i as f64 / n as f64) as f32;
             let (s, c) = sin_cos_f32(x);
-            let (s64, c64) = (x as f64).sin_cos();
+            let (s64, c64) = f64::from(x).sin_cos();
             for (got, want) in [(s, s64), (c, c64)] {
-                let err = (got as f64 - want).abs();
+                let err = (f64::from(got) - want).abs();
                 worst_abs = worst_abs.max(err);
                 // ulp of the correctly rounded result
                 let ulp = (want as f32).abs().max(f32::MIN_POSITIVE);
-                let ulp = (f32::from_bits(ulp.to_bits() + 1) - ulp) as f64;
+                let ulp = f64::from(f32::from_bits(ulp.to_bits() + 1) - ulp);
                 worst_ulp = worst_ulp.max(err / ulp);
             }
         }
@@ -178,10 +179,10 @@ mod tests {
         while x < 0.7 {
             for v in [x, -x] {
                 let (s, _) = sin_cos_f32(v);
-                let want = (v as f64).sin();
+                let want = f64::from(v).sin();
                 let ulp = (want as f32).abs();
-                let ulp = (f32::from_bits(ulp.to_bits() + 1) - ulp) as f64;
-                worst = worst.max((s as f64 - want).abs() / ulp);
+                let ulp = f64::from(f32::from_bits(ulp.to_bits() + 1) - ulp);
+                worst = worst.max((f64::from(s) - want).abs() / ulp);
             }
             x *= 1.001;
         }
@@ -197,10 +198,10 @@ mod tests {
                 let bits = exponent << 23 | (k.wrapping_mul(2_654_435_761) >> 9);
                 for x in [f32::from_bits(bits), -f32::from_bits(bits)] {
                     let (s, c) = sin_cos_f32(x);
-                    let (s64, c64) = (x as f64).sin_cos();
+                    let (s64, c64) = f64::from(x).sin_cos();
                     worst = worst
-                        .max((s as f64 - s64).abs())
-                        .max((c as f64 - c64).abs());
+                        .max((f64::from(s) - s64).abs())
+                        .max((f64::from(c) - c64).abs());
                 }
             }
         }
@@ -208,8 +209,8 @@ mod tests {
         assert!(worst <= 1.2e-7, "large arguments: max abs error {worst:e}");
         for x in [8192.001_f32, 1e4, -3.0e5, 1e30, f32::MAX, f32::MIN] {
             let (s, c) = sin_cos_f32(x);
-            let (s64, c64) = (x as f64).sin_cos();
-            assert!((s as f64 - s64).abs() < 1.2e-7 && (c as f64 - c64).abs() < 1.2e-7);
+            let (s64, c64) = f64::from(x).sin_cos();
+            assert!((f64::from(s) - s64).abs() < 1.2e-7 && (f64::from(c) - c64).abs() < 1.2e-7);
         }
         let (s, c) = sin_cos_f32(f32::NAN);
         assert!(s.is_nan() && c.is_nan());

@@ -53,7 +53,7 @@ fn expected_status(v: &[f64; POSITIONS], min_force: f64) -> (Status, bool) {
 }
 
 fn all_finite<T: Real>(o: &TickOutput<T>) -> bool {
-    o.values().iter().all(|x| x.is_finite())
+    o.values().iter().all(|v| v.is_finite())
 }
 
 fn check_one<T: Real>(ctl: &mut MomentumController<T, 2>, v: &[f64; POSITIONS], what: &str) {
@@ -159,7 +159,7 @@ fn filter_state_moves_between_controllers<T: Real>() {
     let mut original = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
     let mut v = nominal();
     for n in 0..5 {
-        v[2] = 0.2 + 0.1 * n as f64;
+        v[2] = 0.2 + 0.1 * f64::from(n);
         original.tick(&input::<T>(&v));
     }
     let state = original.filter_state();
@@ -177,10 +177,10 @@ fn filter_state_moves_between_controllers<T: Real>() {
 }
 
 fn bad_configuration_is_refused<T: Real>() {
+    type Setter<T> = fn(&mut ControllerConfig<T>, T);
     let chain: Chain<T, 2> = leg::<T>();
     let good = ControllerConfig::for_chain(&chain);
     let nan = T::lit(f64::NAN);
-    type Setter<T> = fn(&mut ControllerConfig<T>, T);
     let cases: [(Setter<T>, ConfigError); 8] = [
         (|c, x| c.gain = x, ConfigError::Gain),
         (|c, x| c.phi1 = x, ConfigError::Phi1),

@@ -36,20 +36,20 @@ proptest! {
         let (c64, c32) = (DESKTOP_LEG, leg::<f32>());
         let (s64, s32) = (forward_kinematics(&c64, &j), forward_kinematics(&c32, &cast(&j)));
         let k64 = momentum::angular_momentum_psi(&c64, &s64, phi1);
-        let k32 = momentum::angular_momentum_psi(&c32, &s32, phi1 as f32) as f64;
+        let k32 = f64::from(momentum::angular_momentum_psi(&c32, &s32, phi1 as f32));
         assert_close(k32, k64, 1e-4, 0.05, "K_Psi");
         let (r64, r32) = (reaction::ground_reaction(&c64, &s64), reaction::ground_reaction(&c32, &s32));
-        assert_close(r32.normal as f64, r64.normal, 1e-4, 10.0, "F_N");
-        assert_close(r32.tangential as f64, r64.tangential, 1e-4, 10.0, "F_T");
+        assert_close(f64::from(r32.normal), r64.normal, 1e-4, 10.0, "F_N");
+        assert_close(f64::from(r32.tangential), r64.tangential, 1e-4, 10.0, "F_T");
         if r64.normal > 1.0 {
             let p64 = reaction::zmp_from_motion(&c64, &s64).unwrap();
-            let p32 = reaction::zmp_from_motion(&c32, &s32).unwrap() as f64;
+            let p32 = f64::from(reaction::zmp_from_motion(&c32, &s32).unwrap());
             assert_close(p32, p64, 1e-4, 0.16, "ZMP");
         }
         let tau64 = dynamics::inverse_dynamics(&c64, &j);
         let tau32 = dynamics::inverse_dynamics(&c32, &cast(&j));
         for (a, b) in tau32.iter().zip(tau64.iter()) {
-            assert_close(*a as f64, *b, 1e-4, 1.0, "inverse dynamics");
+            assert_close(f64::from(*a), *b, 1e-4, 1.0, "inverse dynamics");
         }
     }
 
@@ -74,10 +74,10 @@ proptest! {
             k_ref: k_ref as f32,
         });
         prop_assert_eq!(o64.status, o32.status);
-        assert_close(o32.momentum as f64, o64.momentum, 1e-4, 0.01, "K estimate");
-        assert_close(o32.ankle_torque as f64, o64.ankle_torque, 1e-4, 0.1, "ankle torque");
-        assert_close(o32.zmp_command as f64, o64.zmp_command, 1e-4, 0.16, "ZMP command");
-        assert_close(o32.cop_x as f64, o64.cop_x, 1e-4, 0.16, "CoP");
+        assert_close(f64::from(o32.momentum), o64.momentum, 1e-4, 0.01, "K estimate");
+        assert_close(f64::from(o32.ankle_torque), o64.ankle_torque, 1e-4, 0.1, "ankle torque");
+        assert_close(f64::from(o32.zmp_command), o64.zmp_command, 1e-4, 0.16, "ZMP command");
+        assert_close(f64::from(o32.cop_x), o64.cop_x, 1e-4, 0.16, "CoP");
     }
 
     /// `K_B = K_A + ((A - B) × P)_y` for any two points.

@@ -92,7 +92,7 @@ impl Rows {
 }
 
 fn shape_text(shape: &[usize]) -> String {
-    let parts: Vec<String> = shape.iter().map(|s| s.to_string()).collect();
+    let parts: Vec<String> = shape.iter().map(std::string::ToString::to_string).collect();
     if parts.len() == 1 {
         format!("({},)", parts[0])
     } else {
@@ -136,9 +136,8 @@ pub fn rows(obj: &Bound<'_, PyAny>, width: Width, name: &'static str) -> PyResul
 /// Checks the shape of `data` against `width`.
 fn shaped(data: Vec<f64>, shape: &[usize], width: Width, name: &'static str) -> PyResult<Rows> {
     let (w, batch) = match (width, shape) {
-        (Width::Scalar, []) => (1, None),
+        (Width::Scalar | Width::Vector(1), []) => (1, None),
         (Width::Scalar, [t]) => (1, Some(*t)),
-        (Width::Vector(1), []) => (1, None),
         (Width::Vector(n), [k]) if *k == n => (n, None),
         (Width::Vector(n), [t, k]) if *k == n => (n, Some(*t)),
         (Width::Scalar, s) => {

@@ -11,7 +11,7 @@ use zmp_sim::signals::{Kind, columns};
 /// `corner_forces.raw[0]`), `topic` (the MCAP channel), `field` (the path inside its
 /// message), `unit`, `description` and `kind` (`float`, `integer` or `boolean`).
 #[pyfunction]
-pub fn signals<'py>(py: Python<'py>, joint_names: Vec<String>) -> PyResult<Bound<'py, PyList>> {
+pub fn signals(py: Python<'_>, joint_names: Vec<String>) -> PyResult<Bound<'_, PyList>> {
     let list = PyList::empty(py);
     for c in columns(&joint_names) {
         let d = PyDict::new(py);

@@ -129,7 +129,7 @@ impl Encoder {
         let w = std::f64::consts::TAU * config.velocity_cutoff * dt;
         Self {
             ideal,
-            counts_per_rad: config.counts_per_rev as f64 / std::f64::consts::TAU,
+            counts_per_rad: f64::from(config.counts_per_rev) / std::f64::consts::TAU,
             alpha: w / (1.0 + w),
             previous: None,
             rate: 0.0,

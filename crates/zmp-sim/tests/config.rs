@@ -89,9 +89,8 @@ fn a_negative_mass_in_the_urdf_is_named() {
         model: "bad.urdf".into(),
         ..SimConfig::default()
     };
-    let err = match Simulation::with_base_dir(config, &dir) {
-        Ok(_) => panic!("must be refused"),
-        Err(e) => e,
+    let Err(err) = Simulation::with_base_dir(config, &dir) else {
+        panic!("must be refused")
     };
     assert!(
         matches!(&err, SimError::NegativeMass { link, .. } if link == "shank"),

@@ -11,7 +11,7 @@ const K_REF: f64 = 0.005;
 fn fit_exponential(points: &[(f64, f64)], t0: f64) -> (f64, f64) {
     let mut best = (f64::INFINITY, 0.0, 0.0);
     for i in 0..=20_000 {
-        let k = 2.0 + i as f64 * 0.001;
+        let k = 2.0 + f64::from(i) * 0.001;
         let n = points.len() as f64;
         let (mut se, mut see, mut sy, mut sey) = (0.0, 0.0, 0.0, 0.0);
         for (t, y) in points {

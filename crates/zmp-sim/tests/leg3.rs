@@ -14,13 +14,13 @@ fn leg3() -> SimConfig {
     }
 }
 
-fn sine(amplitude: f64, frequency: f64, phase: f64) -> Option<Waveform> {
-    Some(Waveform::Sine {
+fn sine(amplitude: f64, frequency: f64, phase: f64) -> Waveform {
+    Waveform::Sine {
         offset: 0.0,
         amplitude,
         frequency,
         phase,
-    })
+    }
 }
 
 #[test]
@@ -36,7 +36,7 @@ fn it_loads_as_three_joints() {
         .iter()
         .map(|p| (p.name.as_str(), p.body))
         .collect();
-    points.sort();
+    points.sort_unstable();
     assert_eq!(points, [("A", 3), ("B", 3), ("C", 3)]);
     let chain = model.any_chain(9.81).unwrap();
     assert!(matches!(chain, AnyChain::N3(_)));
@@ -82,8 +82,8 @@ fn swinging(duration: f64) -> Vec<Sample> {
     let mut config = leg3();
     config.duration = duration;
     config.sensors = common::ideal_sensors();
-    config.joint_mut("knee").servo.reference = sine(0.3, 1.0, 0.0);
-    config.joint_mut("hip").servo.reference = sine(-0.3, 0.7, 0.5);
+    config.joint_mut("knee").servo.reference = Some(sine(0.3, 1.0, 0.0));
+    config.joint_mut("hip").servo.reference = Some(sine(-0.3, 0.7, 0.5));
     let out = Simulation::new(config).unwrap().run();
     assert!(out.fall_time.is_none(), "{:?}", out.events);
     out.samples

@@ -67,7 +67,7 @@ fn momentum_zero_with_the_knee_on_a_sinusoid() {
     assert!(out.fall_time.is_none(), "{:?}", out.events);
     let k = common::rms(after(&out.samples, 0.2).map(|s| s.momentum_true));
     // The knee alone swings K by ~I_upper * 0.94 rad/s ~ 5e-3 N m s when uncontrolled.
-    println!("K_ref = 0 with the knee sinusoid: K {:.2e} N m s RMS", k);
+    println!("K_ref = 0 with the knee sinusoid: K {k:.2e} N m s RMS");
     assert!(k < 1e-3, "K {k} N m s RMS");
     for s in &out.samples {
         assert!(s.cop_x_true > -0.05 && s.cop_x_true < 0.11);

@@ -10,7 +10,7 @@ use zmp_sim::signals::{self, Kind, Multiplicity, SIGNALS, SignalError, SignalId}
 use zmp_sim::{Sample, Simulation, Waveform};
 
 fn names(n: &[&str]) -> Vec<String> {
-    n.iter().map(|s| s.to_string()).collect()
+    n.iter().map(std::string::ToString::to_string).collect()
 }
 
 fn leg() -> Vec<String> {

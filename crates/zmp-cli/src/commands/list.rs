@@ -2,17 +2,15 @@
 
 use zmp_scenario::assets;
 
-use crate::exit::Failure;
-
 /// Prints each built-in scenario with its description, then the built-in models.
-pub fn list() -> Result<(), Failure> {
+pub fn list() {
     for asset in assets::SCENARIOS {
-        let d = zmp_scenario::parse(asset.text, asset.name, None)
-            .map(|l| l.scenario.scenario.description)
-            .unwrap_or_else(|e| format!("(broken: {e})"));
+        let d = zmp_scenario::parse(asset.text, asset.name, None).map_or_else(
+            |e| format!("(broken: {e})"),
+            |l| l.scenario.scenario.description,
+        );
         println!("{:<22} {d}", asset.name);
     }
     println!();
     println!("models: {}", zmp_sim::builtin::names());
-    Ok(())
 }

@@ -14,7 +14,10 @@ pub fn dispatch(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run(args) => run::run(args),
         Command::Validate { scenario } => validate::validate(&scenario),
-        Command::List => list::list(),
+        Command::List => {
+            list::list();
+            Ok(())
+        }
         Command::Plot { log, output } => plot::plot(&log, &output),
         Command::Sweep(args) => sweep::sweep(&args),
     }
