@@ -3,6 +3,7 @@ form, errors, pickling."""
 
 from __future__ import annotations
 
+import os
 import pickle
 import subprocess
 
@@ -50,9 +51,12 @@ def test_same_run_as_the_cli(scenario_file, tmp_path):
     py_log = tmp_path / "py.mcap"
     cli_log = tmp_path / "cli.mcap"
     result = zmp.run_scenario(str(scenario_file), mcap=str(py_log))
+    # ZMP_CLI: a `zmp` binary built from this same commit (scripts/test passes the one
+    # `cargo test` built); otherwise cargo builds and runs it.
+    zmp_cli = os.environ.get("ZMP_CLI")
+    command = [zmp_cli] if zmp_cli else ["cargo", "run", "--quiet", "-p", "zmp-cli", "--"]
     proc = subprocess.run(
-        ["cargo", "run", "--quiet", "-p", "zmp-cli", "--", "run", str(scenario_file),
-         "-o", str(cli_log), "--no-plots", "--json"],
+        command + ["run", str(scenario_file), "-o", str(cli_log), "--no-plots", "--json"],
         cwd=ROOT, capture_output=True, text=True, timeout=1800,
     )
     assert proc.returncode == 0, proc.stderr
