@@ -26,7 +26,7 @@
 //! - [`cop`]: centre of pressure from four corner force sensors, with calibration.
 //! - [`ankle`]: the ankle torque that puts the reaction through a wanted point (eqs. 5–7).
 //! - [`controller`]: the momentum controller (eq. 14 with gain `k`), per-tick, with status.
-//! - [`reference`]: the desktop leg of `models/leg.urdf` as a `const`.
+//! - [`reference`](mod@reference): the desktop leg of `models/leg.urdf` as a `const`.
 //! - [`any`]: one type for every link count 1..=6 ([`any::AnyChain`], [`any::AnyController`],
 //!   [`any::AnyRig`]) for hosts that read the model at run time.
 //! - [`dynamics`]: forward and inverse dynamics of the chain on a fixed foot (for closed-loop

@@ -24,7 +24,7 @@ impl Real for f32 {
         x as f32
     }
 
-    /// Pure single precision: see [`sin_cos_f32`].
+    /// Pure single precision: this module's `sin_cos_f32` (its documentation gives the accuracy).
     #[inline]
     fn sin_cos_rad(self) -> (Self, Self) {
         sin_cos_f32(self)

@@ -1,13 +1,18 @@
 //! # zmp-sim
 //!
-//! The paper's two rigs as a rapier3d-f64 simulation: the desktop leg (Fig. 8) and the
-//! pendulum rig (Fig. 3), loaded from `models/*.urdf`. The foot is a free dynamic body that
+//! Any planar chain of 1 to 6 revolute joints about +y as a rapier3d-f64 simulation: the
+//! paper's desktop leg (Fig. 8) and pendulum rig (Fig. 3) and a 3-joint leg are built in
+//! ([`builtin`]: `builtin:leg`, `builtin:pendulum`, `builtin:leg3`), any URDF following their
+//! conventions loads ([`model`]). The joint on the foot is the ankle, driven by the momentum
+//! law (or another [`AnkleControl`]); every other joint is a position servo configured by its
+//! URDF name ([`JointConfig`]). The foot is a free dynamic body that
 //! touches the ground only through four small corner balls, whose normal forces are read from
 //! the contact solver every step. DC servos with current limits drive the joints, with
 //! Coulomb and viscous friction; FSR and encoder models give the controller what real sensors
 //! would; zmp-core's momentum controller runs in the loop on those readings only. Each tick
 //! produces a [`Sample`] of every measured, commanded and true signal, and [`Event`]s mark
-//! taps, falls and saturations.
+//! taps, falls and saturations; [`signals`] declares every logged signal once. The crates'
+//! layout and data flow: `docs/ARCHITECTURE.md`; frames and signs: `docs/CONVENTIONS.md`.
 //!
 //! ## Design
 //! - **Multibody joints.** The foot is the free root of one rapier multibody (reduced

@@ -92,7 +92,7 @@ impl Series {
         }
     }
 
-    /// Reads a log written by [`Log`].
+    /// Reads a log written by [`super::Log`].
     pub fn read(path: &Path) -> Result<Self> {
         let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
         let bad = |e: mcap::McapError| Error::Log {
