@@ -160,7 +160,8 @@ pub fn scenario(e: zmp_scenario::Error) -> PyErr {
 }
 
 /// `obj` converted by serde (`pythonize`); an error is a `kind` exception that names the key
-/// path below `prefix` (`foot.com`, `links[1].mass`; `prefix` alone for the object itself).
+/// path below `prefix` in backticks (`` `foot.com` ``, `` `links[1].mass` ``; `prefix` alone
+/// for the object itself, nothing when both are empty).
 pub fn from_python<T: serde::de::DeserializeOwned>(
     obj: &Bound<'_, PyAny>,
     kind: Kind,
@@ -175,6 +176,10 @@ pub fn from_python<T: serde::de::DeserializeOwned>(
             p if p.starts_with('[') => format!("{prefix}{p}"),
             p => format!("{prefix}.{p}"),
         };
-        err(kind, format!("{at}: {}", e.inner()))
+        if at.is_empty() {
+            err(kind, e.inner().to_string())
+        } else {
+            err(kind, format!("`{at}`: {}", e.inner()))
+        }
     })
 }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
-use pythonize::{Depythonizer, pythonize};
+use pythonize::pythonize;
 use zmp_scenario::{Loaded, Options, Scenario, assets, runner::Unobserved};
 
 use crate::errors::{self, Kind};
@@ -17,16 +17,7 @@ use crate::errors::{self, Kind};
 fn load(source: &Bound<'_, PyAny>) -> PyResult<Loaded> {
     let cwd = std::env::current_dir().ok();
     if source.is_instance_of::<PyDict>() {
-        let mut de = Depythonizer::from_object(source);
-        let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let at = if path == "." {
-                String::new()
-            } else {
-                format!("`{path}`: ")
-            };
-            errors::err(Kind::Config, format!("<dict>: {at}{}", e.inner()))
-        })?;
+        let scenario: Scenario = errors::from_python(source, Kind::Config, "")?;
         return Ok(Loaded::from_scenario(scenario, "<dict>", cwd));
     }
     let text: String = match source.extract::<PathBuf>() {

@@ -152,7 +152,7 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
             break;
         }
         let tick = Tick {
-            sample: samples.last().unwrap_or(sim.last_sample()),
+            sample: sim.last_sample(),
             done: samples.len() as u64,
             total,
             events: sim.events(),
