@@ -148,9 +148,10 @@ impl Loaded {
             SimError::Config { field, reason } => {
                 self.key_error(&format!("sim.{}", dotted(&field)), reason)
             }
-            SimError::MissingJoint { .. } | SimError::MissingPoint { .. } => {
-                self.key_error("sim", e.to_string())
+            SimError::MissingJoint { ref name, .. } => {
+                self.key_error(&format!("sim.joints.{name}"), e.to_string())
             }
+            SimError::MissingPoint { .. } => self.key_error("sim.disturbances", e.to_string()),
             SimError::Controller(c) => self.key_error(controller_key(&c), e.to_string()),
             SimError::Physics(_) => Error::Simulation {
                 origin: self.origin.clone(),

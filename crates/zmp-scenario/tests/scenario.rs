@@ -79,6 +79,19 @@ fn a_range_error_found_after_parsing_points_at_the_value() {
 }
 
 #[test]
+fn a_joint_the_model_lacks_is_located_at_its_table() {
+    let text = format!("{BASE}\n[sim.joints.hip.servo]\nkp = 1.0\n");
+    let loaded = parse(&text, "t.toml", None).unwrap();
+    let Err(e) = loaded.simulation(&loaded.model().unwrap()) else {
+        panic!("a `hip` on the 2-joint leg accepted")
+    };
+    let at = location(&e);
+    assert_eq!(at.line, find(&text, "[sim.joints.hip.servo]").0, "{e}");
+    assert_eq!(at.key.as_deref(), Some("sim.joints.hip"));
+    assert!(e.to_string().contains("ankle, knee"), "{e}");
+}
+
+#[test]
 fn models_resolve_as_builtins_or_relative_to_the_scenario() {
     let loaded = parse(BASE, "t.toml", None).unwrap();
     let m = loaded.model().unwrap();
