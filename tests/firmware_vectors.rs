@@ -14,7 +14,8 @@
 //! the ground reaction and ZMP of the previous step with a deterministic +-20 mN noise. After
 //! the closed-loop ticks come ticks that drive the other paths of the tick: a large `K_ref`
 //! (clamp, saturation), an unloaded foot, negative and non-finite cell readings, non-finite
-//! joints and reference, and a recovery.
+//! joints and reference, finite inputs that overflow (cells, angles and rates near
+//! `f32::MAX`, a huge `K_ref`), subnormal cells, and a recovery.
 
 use std::fmt::Write as _;
 use zmp_core::{
@@ -127,6 +128,12 @@ fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
     special(&|i| i.k_ref = f32::NAN, 2);
     special(&|i| i.q = [3.0, -2.5], 2); // far from upright: large gravity moment
     special(&|i| i.corner_forces = [1e6, 1e6, 1e6, 1e6], 2); // absurd load
+    // Finite inputs that overflow (flagged OVERFLOW, outputs zero where not finite).
+    special(&|i| i.corner_forces = [f32::MAX, f32::MAX, 1.0, 1.0], 1); // F_N overflows
+    special(&|i| i.q = [f32::MAX, f32::MAX], 1); // the pitch sum overflows
+    special(&|i| i.qd = [3e38, 3e38], 2); // K_Psi and P_x overflow
+    special(&|i| i.k_ref = f32::MAX, 1); // the law overflows
+    special(&|i| i.corner_forces = [1e-40, 0.0, 1e-45, 0.0], 1); // subnormal cells: unloaded
     special(
         &|i| {
             i.corner_forces = [40.0, 40.0, 10.0, 10.0];

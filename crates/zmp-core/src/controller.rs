@@ -23,11 +23,21 @@
 //! [`TangentialForce::Zero`] takes the quasi-static `F_T = 0`.
 //!
 //! ## Safe output
-//! When the foot is unloaded (`F_N` below the minimum) or an input is not finite, the law is
-//! not applied: the ankle torque is **zero** (the motor lets go, so an airborne foot is not
-//! spun and a standing foot's ZMP settles under the ankle), every output is finite, and the
-//! status says why. The filter state is kept across such ticks only while the encoders stay
-//! valid.
+//! When the foot is unloaded (`F_N` below the minimum), an input is not finite, or finite but
+//! extreme inputs overflow, the law is not applied: the ankle torque is **zero** (the motor
+//! lets go, so an airborne foot is not spun and a standing foot's ZMP settles under the
+//! ankle), every output is finite, and the status says why. The filter state is kept across
+//! such ticks only while the encoders stay valid.
+//!
+//! Every output is either the honest value or a substituted **zero**, and a zero is
+//! substituted only with a flag that says why:
+//!
+//! | output | zero when |
+//! |---|---|
+//! | `momentum`, `gravity_moment` | `INVALID_JOINT` (a non-finite angle or rate), or `OVERFLOW` if it is not finite from finite encoders (rates near `MAX`, an angle sum beyond `MAX`) |
+//! | `tangential_force` | `INVALID_JOINT`, or `OVERFLOW` if `P_x`, its difference quotient or the filter is not finite (the filter restarts) |
+//! | `normal_force`, `cop_x`, `cop_y` | `INVALID_FORCE` (a non-finite cell reading), or `OVERFLOW` if finite readings overflow in the calibration, in `F_N` or in the moments; `cop_*` also when `UNLOADED` (`normal_force` then is the small measured total) |
+//! | `ankle_torque`, `delta_prime_law`, `delta_prime`, `zmp_command` | the law is not applied (any flag of [`Status::INVALID`] or `UNLOADED`), or `OVERFLOW` if one of them is not finite |
 
 use crate::{
     Calibration, Chain, CopReading, Foot, JointState, ModelError, Real, Status,
@@ -322,7 +332,8 @@ pub enum ConfigError {
     TorqueLimit,
     /// The minimum normal force is not positive and finite.
     MinNormalForce,
-    /// The tick period is not positive and finite.
+    /// The tick period is not positive and finite, or so small that the tick rate `1/dt`
+    /// overflows.
     Dt,
     /// The filter cut-off is not positive and finite.
     Cutoff,
@@ -341,7 +352,7 @@ impl core::fmt::Display for ConfigError {
             }
             Self::TorqueLimit => f.write_str("torque limit must be finite and > 0"),
             Self::MinNormalForce => f.write_str("minimum normal force must be finite and > 0"),
-            Self::Dt => f.write_str("dt must be finite and > 0"),
+            Self::Dt => f.write_str("dt must be finite and > 0, with a finite 1/dt"),
             Self::Cutoff => f.write_str("F_T filter cut-off must be finite and > 0"),
             Self::Calibration => f.write_str("calibration gains and offsets must be finite"),
         }
@@ -455,8 +466,13 @@ impl<T: Real> TangentialEstimate<T> {
         let alpha = match source {
             TangentialForce::Zero => T::zero(),
             TangentialForce::MomentumDerivative { cutoff } => {
+                // A finite cut-off and period whose product overflows filter nothing out.
                 let w = T::two_pi() * cutoff * dt;
-                w / (T::one() + w)
+                if w.is_finite() {
+                    w / (T::one() + w)
+                } else {
+                    T::one()
+                }
             }
         };
         Self {
@@ -466,19 +482,23 @@ impl<T: Real> TangentialEstimate<T> {
         }
     }
 
-    /// Feeds `P_x` (kg m/s) of this tick and returns the filtered `F_T` (N).
-    fn update(&mut self, momentum_x: T, inv_dt: T) -> T {
+    /// Feeds `P_x` (kg m/s) of this tick and returns the filtered `F_T` (N), or `None` when
+    /// the estimate is not finite (an overflow of `P_x`, of the difference quotient or of the
+    /// filter): the filter then starts afresh, as after power-up, so that one extreme tick
+    /// does not poison it for good.
+    fn update(&mut self, momentum_x: T, inv_dt: T) -> Option<T> {
         if let Some(previous) = self.previous {
             let raw = (momentum_x - previous) * inv_dt;
             self.value += self.alpha * (raw - self.value);
         }
         self.previous = Some(momentum_x);
-        if !self.value.is_finite() {
-            // An overflow must not poison the filter for good: start it afresh.
+        if self.value.is_finite() && momentum_x.is_finite() {
+            Some(self.value)
+        } else {
             self.value = T::zero();
             self.previous = None;
+            None
         }
-        self.value
     }
 }
 
@@ -509,6 +529,16 @@ pub struct MomentumController<T, const N: usize> {
 
 fn finite_all<T: Real>(values: &[T]) -> bool {
     values.iter().all(|v| v.is_finite())
+}
+
+/// `value` if finite; otherwise zero, with [`Status::OVERFLOW`] set in `status`.
+fn finite_or_zero<T: Real>(value: T, status: &mut Status) -> T {
+    if value.is_finite() {
+        value
+    } else {
+        status.insert(Status::OVERFLOW);
+        T::zero()
+    }
 }
 
 impl<T: Real, const N: usize> MomentumController<T, N> {
@@ -591,6 +621,10 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let forces = cfg.calibration.apply(&input.corner_forces);
         let cop = center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
         match cop {
+            // Finite readings that the calibration, the sum or the moments overflowed.
+            CopReading::Invalid if finite_all(&input.corner_forces) => {
+                status.insert(Status::OVERFLOW);
+            }
             CopReading::Invalid => status.insert(Status::INVALID_FORCE),
             CopReading::Unloaded { .. } => status.insert(Status::UNLOADED),
             CopReading::Loaded(_) => {}
@@ -615,17 +649,22 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let gravity = gravity_moment(chain, &state);
         let momentum_x = linear_momentum(chain, &state).x;
         let tangential = match cfg.tangential_force {
-            TangentialForce::Zero => T::zero(),
+            TangentialForce::Zero => Some(T::zero()),
             TangentialForce::MomentumDerivative { .. } => {
                 self.tangential.update(momentum_x, self.inv_dt)
             }
         };
-        out.momentum = momentum;
-        out.gravity_moment = gravity;
-        out.tangential_force = tangential;
+        out.momentum = finite_or_zero(momentum, &mut status);
+        out.gravity_moment = finite_or_zero(gravity, &mut status);
+        out.tangential_force = tangential.unwrap_or_else(|| {
+            status.insert(Status::OVERFLOW);
+            T::zero()
+        });
+        out.status = status;
         if !status.law_applied() {
             return out;
         }
+        let tangential = out.tangential_force;
 
         let normal = out.normal_force;
         let reaction = GroundReaction { tangential, normal };
@@ -653,9 +692,11 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
 
         let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
         if !all_finite {
-            // Only extreme (finite) inputs get here, e.g. rates of 1e38 rad/s in f32; no
-            // combination of them may command a non-finite torque.
+            // Only extreme (finite) inputs get here, e.g. a `K_ref` of 1e38 N m s in f32 or a
+            // gravity moment over a subnormal `F_N`; no combination of them may command a
+            // non-finite torque. The law is not applied, so it neither clamped nor saturated.
             status.insert(Status::OVERFLOW);
+            status.remove(Status::CLAMPED | Status::SATURATED);
             out.status = status;
             return out;
         }
@@ -689,7 +730,7 @@ fn validate_config<T: Real, const N: usize>(
     if !positive(cfg.min_normal_force) {
         return Err(ConfigError::MinNormalForce);
     }
-    if !positive(cfg.dt) {
+    if !(positive(cfg.dt) && (T::one() / cfg.dt).is_finite()) {
         return Err(ConfigError::Dt);
     }
     if let TangentialForce::MomentumDerivative { cutoff } = cfg.tangential_force {

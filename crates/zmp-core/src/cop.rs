@@ -82,7 +82,8 @@ pub enum CopReading<T> {
         /// The total normal force that was measured, N.
         normal_force: T,
     },
-    /// A reading was NaN or infinite.
+    /// A reading was NaN or infinite, or finite readings overflowed on the way (a calibrated
+    /// force, the sum `F_N` or a moment `sum f_k x_k` beyond the largest finite value).
     Invalid,
 }
 
@@ -99,7 +100,9 @@ impl<T: Real> CopReading<T> {
 /// Centre of pressure and total normal force from four calibrated corner forces `forces`
 /// (N, in the order of `foot.corners`). Below `min_normal_force` (N, clamped to at least the
 /// smallest positive normal number) the result is [`CopReading::Unloaded`]: never a NaN,
-/// never a division by ~0. Negative cell forces count as zero.
+/// never a division by ~0. Negative cell forces count as zero. A non-finite force, and finite
+/// forces whose sum or moments overflow (e.g. four cells at `f64::MAX`), give
+/// [`CopReading::Invalid`]: every field of a reading is finite.
 pub fn center_of_pressure<T: Real>(
     foot: &Foot<T>,
     forces: &[T; 4],
@@ -115,15 +118,22 @@ pub fn center_of_pressure<T: Real>(
         mx += f * c.x;
         my += f * c.y;
     }
+    if !total.is_finite() {
+        return CopReading::Invalid;
+    }
     // `max` returns the other operand for a NaN minimum, so the threshold is never NaN.
     if total < min_normal_force.max(T::lit(f64::from(f32::MIN_POSITIVE))) {
         return CopReading::Unloaded {
             normal_force: total,
         };
     }
+    let (x, y) = (mx / total, my / total);
+    if !(x.is_finite() && y.is_finite()) {
+        return CopReading::Invalid;
+    }
     CopReading::Loaded(CenterOfPressure {
-        x: mx / total,
-        y: my / total,
+        x,
+        y,
         normal_force: total,
     })
 }

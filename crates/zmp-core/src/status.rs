@@ -23,7 +23,10 @@ impl Status {
     /// The momentum reference `K_ref` was not finite.
     pub const INVALID_REFERENCE: Self = Self(1 << 5);
 
-    /// An intermediate result overflowed on extreme but finite inputs: safe output.
+    /// Finite but extreme inputs overflowed (a sum of cell forces, a moment, `K_Psi` from
+    /// rates near the largest float, an angle sum, the `F_T` difference, the law's division
+    /// by `F_N`): each output that would not be finite is zero, and the ankle torque is the
+    /// safe zero.
     pub const OVERFLOW: Self = Self(1 << 6);
 
     /// All `INVALID_*` flags and `OVERFLOW`.
@@ -67,6 +70,11 @@ impl Status {
     /// Sets the flags of `other`.
     pub fn insert(&mut self, other: Self) {
         self.0 |= other.0;
+    }
+
+    /// Clears the flags of `other`.
+    pub fn remove(&mut self, other: Self) {
+        self.0 &= !other.0;
     }
 
     /// The names of the set flags, in bit order.

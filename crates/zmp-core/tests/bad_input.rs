@@ -1,7 +1,9 @@
-//! Bad input to the controller tick: NaN, ±inf, huge, negative and zero values in every input
-//! position, alone and in every pair of positions (enumerated as PX4 does for setpoints).
-//! Every output must be finite, the torque within its limit, the flags exactly the expected
-//! ones, and the torque the safe zero whenever the law could not be applied.
+//! Bad input to the controller tick: NaN, ±inf, ±MAX, huge, subnormal, negative and zero
+//! values in every input position, alone and in every pair of positions (enumerated as PX4
+//! does for setpoints). Every output must be finite, the torque within its limit, the flags
+//! exactly the expected ones, and the torque the safe zero whenever the law could not be
+//! applied. (Arbitrary bit patterns everywhere, state and configuration included:
+//! `arbitrary_bits.rs`.)
 
 mod common;
 use common::{f, leg};
@@ -9,14 +11,24 @@ use zmp_core::{
     Chain, ConfigError, ControllerConfig, MomentumController, Real, Status, TickInput, TickOutput,
 };
 
-const SPECIAL: [f64; 7] = [
+/// Cast to the precision under test, `f64::MAX` and `1e308` become infinite in f32 and
+/// `1e-310` becomes zero; `f32::MAX` and the f32 subnormal `1e-40` stay what they are.
+const SPECIAL: [f64; 15] = [
     f64::NAN,
     f64::INFINITY,
     f64::NEG_INFINITY,
+    -f64::MAX,
+    -1e308,
+    -3.402_823_466_385_288_6e38, // -f32::MAX
     -1e30,
     -1.0,
     0.0,
+    1e-310,
+    1e-40,
     1e30,
+    3.402_823_466_385_288_6e38, // f32::MAX
+    1e308,
+    f64::MAX,
 ];
 /// q0, q1, qd0, qd1, four corner forces, K_ref.
 const POSITIONS: usize = 9;
@@ -35,18 +47,27 @@ fn input<T: Real>(v: &[f64; POSITIONS]) -> TickInput<T, 2> {
     }
 }
 
-fn expected_status(v: &[f64; POSITIONS], min_force: f64) -> (Status, bool) {
+/// The flags the inputs call for, from the values as the precision `T` holds them: an
+/// invalid flag per non-finite input, `OVERFLOW` for finite cell readings whose sum
+/// overflows `T`, `UNLOADED` for a finite sum below the minimum. `true` if the law applies
+/// (then only joint rates or a reference near `MAX` can still overflow).
+fn expected_status<T: Real>(v: &[f64; POSITIONS], min_force: T) -> (Status, bool) {
+    let t: [T; POSITIONS] = v.map(T::lit);
     let mut s = Status::OK;
-    if !v[0..4].iter().all(|x| x.is_finite()) {
+    if !t[0..4].iter().all(|x| x.is_finite()) {
         s.insert(Status::INVALID_JOINT);
     }
-    let forces_finite = v[4..8].iter().all(|x| x.is_finite());
+    let forces_finite = t[4..8].iter().all(|x| x.is_finite());
+    // The identity calibration: the cells' sum in T, negative cells as zero.
+    let total = t[4..8].iter().fold(T::zero(), |a, x| a + x.max(T::zero()));
     if !forces_finite {
         s.insert(Status::INVALID_FORCE);
-    } else if v[4..8].iter().map(|x| x.max(0.0)).sum::<f64>() < min_force {
+    } else if !total.is_finite() {
+        s.insert(Status::OVERFLOW);
+    } else if total < min_force {
         s.insert(Status::UNLOADED);
     }
-    if !v[8].is_finite() {
+    if !t[8].is_finite() {
         s.insert(Status::INVALID_REFERENCE);
     }
     (s, s.is_ok())
@@ -65,19 +86,33 @@ fn check_one<T: Real>(ctl: &mut MomentumController<T, 2>, v: &[f64; POSITIONS], 
         "{what}: torque {:?}",
         out.ankle_torque
     );
-    let (expected, law) = expected_status(v, f(cfg.min_normal_force));
-    let flags = Status::INVALID_JOINT
-        | Status::INVALID_FORCE
-        | Status::INVALID_REFERENCE
-        | Status::UNLOADED;
-    let got = Status::from_bits(out.status.bits() & flags.bits());
+    let (expected, law) = expected_status(v, cfg.min_normal_force);
+    let mut got = out.status;
+    got.remove(Status::CLAMPED | Status::SATURATED);
+    if law {
+        // Only huge angles (their sum), rates or references can still overflow: in K_Psi,
+        // F_T or the law.
+        let huge = |i: usize| T::lit(v[i]).abs() >= T::lit(1e30);
+        if ![0, 1, 2, 3, 8].into_iter().any(huge) {
+            assert!(!got.contains(Status::OVERFLOW), "{what}: {:?}", out.status);
+        }
+        got.remove(Status::OVERFLOW);
+    } else if !expected.contains(Status::OVERFLOW) {
+        // The law is not applied anyway; the encoders may also overflow (rates near MAX).
+        got.remove(Status::OVERFLOW);
+    }
     assert_eq!(
         got, expected,
         "{what}: flags {:?}, expected {:?}",
         out.status, expected
     );
-    if !law || out.status.contains(Status::OVERFLOW) {
+    if !out.status.law_applied() {
         assert_eq!(f(out.ankle_torque), 0.0, "{what}: the safe torque is zero");
+        assert!(
+            !out.status.intersects(Status::CLAMPED | Status::SATURATED),
+            "{what}: no law, no clamp: {:?}",
+            out.status
+        );
     }
 }
 
@@ -102,7 +137,11 @@ fn every_single_and_pair_of_bad_values<T: Real>() {
             }
         }
     }
-    assert_eq!(cases, POSITIONS * 7 + POSITIONS * (POSITIONS - 1) / 2 * 49);
+    let n = SPECIAL.len();
+    assert_eq!(
+        cases,
+        POSITIONS * n + POSITIONS * (POSITIONS - 1) / 2 * n * n
+    );
 }
 
 /// After bad ticks, the controller gives exactly what a fresh one gives once the `F_T` filter
@@ -176,6 +215,91 @@ fn filter_state_moves_between_controllers<T: Real>() {
     assert_eq!(moved.tick(&input::<T>(&v)), fresh.tick(&input::<T>(&v)));
 }
 
+/// The largest finite value of `T`.
+fn max<T: Real>() -> T {
+    T::max_value().unwrap_or_else(T::one)
+}
+
+/// Finite readings that overflow on the way to `F_N` or the centre of pressure are refused
+/// as an overflow (not as an invalid reading), with every field zero, and the next ordinary
+/// tick is not affected.
+fn overflowing_cells_are_flagged<T: Real>() {
+    let chain: Chain<T, 2> = leg::<T>();
+    let mut ctl = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
+    let mut v = input::<T>(&nominal());
+    v.corner_forces = [max::<T>(), max::<T>(), T::one(), T::one()];
+    let out = ctl.tick(&v);
+    assert!(out.status.contains(Status::OVERFLOW), "{out:?}");
+    assert!(!out.status.contains(Status::INVALID_FORCE), "{out:?}");
+    assert_eq!(f(out.normal_force), 0.0);
+    assert_eq!(f(out.ankle_torque), 0.0);
+    let good = ctl.tick(&input::<T>(&nominal()));
+    assert!(good.status.law_applied(), "{good:?}");
+
+    // The sum is finite but a moment overflows: corners farther than MAX / 4 from the ankle.
+    let mut foot = chain.foot;
+    let far = max::<T>() * T::lit(0.5);
+    for (i, c) in foot.corners.iter_mut().enumerate() {
+        if i < 2 { c.x = -far } else { c.y = far }
+    }
+    let forces = [T::lit(4.0), T::zero(), T::lit(4.0), T::lit(4.0)];
+    let reading = zmp_core::cop::center_of_pressure(&foot, &forces, T::lit(0.5));
+    assert_eq!(reading, zmp_core::CopReading::Invalid, "x overflows");
+    let forces = [T::zero(), T::zero(), T::lit(4.0), T::lit(4.0)];
+    let reading = zmp_core::cop::center_of_pressure(&foot, &forces, T::lit(0.5));
+    assert_eq!(reading, zmp_core::CopReading::Invalid, "y overflows");
+    // The same cells with finite moments read normally.
+    let reading = zmp_core::cop::center_of_pressure(&chain.foot, &forces, T::lit(0.5));
+    assert_eq!(reading.loaded().map(|c| f(c.normal_force)), Some(8.0));
+}
+
+/// Encoder rates near MAX overflow `K_Psi` and `P_x`: flagged, zero, and the `F_T` filter
+/// starts afresh, so the next ordinary tick applies the law (no difference across the gap).
+fn overflowing_encoders_do_not_poison_the_filter<T: Real>() {
+    let chain: Chain<T, 2> = leg::<T>();
+    let mut ctl = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
+    let mut v = input::<T>(&nominal());
+    v.qd = [max::<T>(), max::<T>()];
+    let out = ctl.tick(&v);
+    assert!(out.status.contains(Status::OVERFLOW), "{out:?}");
+    assert!(!out.status.contains(Status::INVALID_JOINT), "{out:?}");
+    assert_eq!([f(out.momentum), f(out.tangential_force)], [0.0, 0.0]);
+    assert_eq!(ctl.filter_state().previous_momentum, None);
+    let good = ctl.tick(&input::<T>(&nominal()));
+    assert!(good.status.law_applied(), "{good:?}");
+    assert_eq!(
+        f(good.tangential_force),
+        0.0,
+        "no derivative across the gap"
+    );
+    // Angles whose sum overflows: the pitch is not finite, nor is anything of the pose.
+    let mut v = input::<T>(&nominal());
+    v.q = [max::<T>(), max::<T>()];
+    let out = ctl.tick(&v);
+    assert!(out.status.contains(Status::OVERFLOW), "{out:?}");
+    assert_eq!([f(out.momentum), f(out.gravity_moment)], [0.0, 0.0]);
+}
+
+/// A valid configuration at the edge of the range still controls: a cut-off so high that
+/// `w dt` overflows passes the difference quotient through (`a = 1`), it does not turn the
+/// filter into NaN.
+fn extreme_valid_configuration_still_controls<T: Real>() {
+    let chain: Chain<T, 2> = leg::<T>();
+    let mut config = ControllerConfig::for_chain(&chain);
+    config.tangential_force = zmp_core::TangentialForce::MomentumDerivative { cutoff: max() };
+    let mut ctl = MomentumController::new(chain, config).unwrap();
+    let mut v = nominal();
+    ctl.tick(&input::<T>(&v));
+    let p0 = ctl.filter_state().previous_momentum.unwrap();
+    v[2] += 0.5;
+    let out = ctl.tick(&input::<T>(&v));
+    assert!(out.status.law_applied(), "{out:?}");
+    let p1 = ctl.filter_state().previous_momentum.unwrap();
+    let raw = f((p1 - p0) / config.dt);
+    common::assert_close(f(out.tangential_force), raw, 1e-5, 1.0, "F_T unfiltered");
+    assert!(raw.abs() > 1.0);
+}
+
 fn bad_configuration_is_refused<T: Real>() {
     type Setter<T> = fn(&mut ControllerConfig<T>, T);
     let chain: Chain<T, 2> = leg::<T>();
@@ -206,6 +330,18 @@ fn bad_configuration_is_refused<T: Real>() {
             "a refused config leaves the old one in force"
         );
     }
+    // A period so short that the tick rate 1/dt overflows (a subnormal).
+    let mut c = good;
+    c.dt = if common::is_f32::<T>() {
+        T::lit(1e-45)
+    } else {
+        T::lit(5e-324)
+    };
+    assert!(c.dt > T::zero() && !(T::one() / c.dt).is_finite());
+    assert_eq!(
+        MomentumController::new(chain, c).unwrap_err(),
+        ConfigError::Dt
+    );
     let mut c = good;
     c.sole_margin = chain.foot.sole.length();
     assert_eq!(
@@ -226,4 +362,7 @@ for_f32_f64!(
     invalid_encoders_restart_the_derivative,
     filter_state_moves_between_controllers,
     bad_configuration_is_refused,
+    overflowing_cells_are_flagged,
+    overflowing_encoders_do_not_poison_the_filter,
+    extreme_valid_configuration_still_controls,
 );
