@@ -1,0 +1,33 @@
+//! The bodies of the fuzz targets: each `run(data)` feeds arbitrary bytes to one entry point
+//! of the workspace and panics when a property is violated. The cargo-fuzz crate in `fuzz/`
+//! (libFuzzer, nightly) calls them from its targets; `tests/fuzz_replay.rs` replays the
+//! saved corpus and regressions through them on the stable toolchain.
+//!
+//! | target | entry point | property |
+//! |---|---|---|
+//! | [`tick`] | zmp-core's controller tick, `f32` and `f64`, 1–6 links | no panic, every output finite, the status consistent with the inputs and the outputs |
+//! | [`scenario`] | scenario TOML: `parse`, model, simulation (what `zmp validate` does) | no panic; a configuration error has a line, column in the text |
+//! | [`urdf`] | zmp-sim's URDF loader and the simulation built on its model | no panic; a model that loads has finite, physical numbers |
+//! | [`mcap`] | the MCAP reader behind `zmp plot` (`log::Series::read`) | no panic |
+
+pub mod mcap;
+pub mod scenario;
+pub mod tick;
+pub mod urdf;
+
+/// The names of the targets, as directories of `fuzz/corpus/` and `fuzz/regressions/`.
+pub const TARGETS: [&str; 4] = ["tick", "scenario", "urdf", "mcap"];
+
+/// Runs the body of the target `name` on `data`.
+///
+/// # Panics
+/// If `name` is not one of [`TARGETS`], or the body finds a violated property.
+pub fn run(name: &str, data: &[u8]) {
+    match name {
+        "tick" => tick::run(data),
+        "scenario" => scenario::run(data),
+        "urdf" => urdf::run(data),
+        "mcap" => mcap::run(data),
+        other => panic!("no fuzz target `{other}` (there are {TARGETS:?})"),
+    }
+}
