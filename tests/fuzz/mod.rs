@@ -9,6 +9,11 @@
 //! | [`scenario`] | scenario TOML: `parse`, model, simulation (what `zmp validate` does) | no panic; a configuration error has a line, column in the text |
 //! | [`urdf`] | zmp-sim's URDF loader and the simulation built on its model | no panic; a model that loads has finite, physical numbers |
 //! | [`mcap`] | the MCAP reader behind `zmp plot` (`log::Series::read`) | no panic |
+//!
+//! **Adding a target** `x`: a module `x` here with `pub fn run(data: &[u8])`, its name in
+//! [`TARGETS`] and [`run`], `fuzz/fuzz_targets/x.rs` (three lines, like the others) with its
+//! `[[bin]]` in `fuzz/Cargo.toml`, seeds in `fuzz/corpus/x/`, and `x` in `scripts/fuzz`'s
+//! default list.
 
 pub mod mcap;
 pub mod scenario;
