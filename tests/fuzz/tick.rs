@@ -374,23 +374,42 @@ fn check_tick<T: Float>(
         "INVALID_REFERENCE\n{}",
         what()
     );
+    // The cells (controller module docs): a non-finite raw reading is INVALID_FORCE; finite
+    // readings that the calibration, the sum F_N or the moments overflow are OVERFLOW; both
+    // give F_N = 0 and no centre of pressure.
+    let raw_ok = r.corner_forces.iter().all(|f| f.is_finite());
+    assert_eq!(
+        flag(Status::INVALID_FORCE),
+        !raw_ok,
+        "INVALID_FORCE (raw {:?})\n{}",
+        r.corner_forces,
+        what()
+    );
     let cal = &cfg.calibration;
     let forces: [T; 4] =
         core::array::from_fn(|k| cal.gain[k] * (r.corner_forces[k] - cal.offset[k]));
-    let forces_ok = forces.iter().all(|f| f.is_finite());
-    assert_eq!(
-        flag(Status::INVALID_FORCE),
-        !forces_ok,
-        "INVALID_FORCE (calibrated {forces:?})\n{}",
-        what()
-    );
-    let total = forces.iter().fold(T::zero(), |acc, f| {
-        acc + if *f < T::zero() { T::zero() } else { *f }
-    });
+    let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
+    for (f, c) in forces.iter().zip(foot.corners.iter()) {
+        let f = if *f < T::zero() { T::zero() } else { *f };
+        total += f;
+        mx += f * c.x;
+        my += f * c.y;
+    }
     let threshold = cfg
         .min_normal_force
         .max(T::lit(f64::from(f32::MIN_POSITIVE)));
-    let unloaded = forces_ok && total < threshold;
+    let summed = raw_ok && forces.iter().all(|f| f.is_finite()) && total.is_finite();
+    let unloaded = summed && total < threshold;
+    let sensor_overflow =
+        raw_ok && !(summed && (unloaded || ((mx / total).is_finite() && (my / total).is_finite())));
+    let forces_ok = raw_ok && !sensor_overflow;
+    if sensor_overflow {
+        assert!(
+            flag(Status::OVERFLOW),
+            "the cells overflowed (calibrated {forces:?}), yet no OVERFLOW\n{}",
+            what()
+        );
+    }
     assert_eq!(
         flag(Status::UNLOADED),
         unloaded,
@@ -400,7 +419,7 @@ fn check_tick<T: Float>(
     let law = joints_ok && r.k_ref.is_finite() && forces_ok && !unloaded;
     if !law {
         assert!(
-            !flag(Status::OVERFLOW) && !flag(Status::CLAMPED) && !flag(Status::SATURATED),
+            !flag(Status::CLAMPED) && !flag(Status::SATURATED),
             "law not applied, yet {s:?}\n{}",
             what()
         );
@@ -427,20 +446,23 @@ fn check_tick<T: Float>(
     } else {
         assert!(
             out.normal_force == T::zero(),
-            "invalid forces, yet F_N\n{}",
+            "invalid or overflowing forces, yet F_N\n{}",
             what()
         );
     }
     if forces_ok && !unloaded {
         let xs = foot.corners.map(|c| v(c.x));
         let ys = foot.corners.map(|c| v(c.y));
+        // Rounding: relative for normal numbers; each of the 4 products f c may also round by
+        // half the smallest subnormal when it is subnormal (a total of ~1e-38 N in f32), which
+        // the division by F_N scales up.
         let within = |p: f64, cs: [f64; 4]| {
             let (lo, hi) = cs
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
                     (a.min(*c), b.max(*c))
                 });
-            let tol = 8.0 * eps * (lo.abs() + hi.abs()) + tiny;
+            let tol = 8.0 * eps * (lo.abs() + hi.abs()) + tiny + tiny / v(total);
             p >= lo - tol && p <= hi + tol
         };
         assert!(
