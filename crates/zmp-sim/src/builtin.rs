@@ -104,13 +104,7 @@ pub fn resolve(reference: &Path, base: Option<&Path>) -> Result<ResolvedModel, S
             });
         }
     };
-    if !path.is_file() {
-        return Err(SimError::ModelNotFound { path });
-    }
-    let urdf = std::fs::read_to_string(&path).map_err(|e| SimError::Urdf {
-        path: path.clone(),
-        message: e.to_string(),
-    })?;
+    let urdf = read_model_file(&path)?;
     let model = RobotModel::from_urdf_str(&urdf, reference)?;
     Ok(ResolvedModel {
         model,
@@ -120,4 +114,75 @@ pub fn resolve(reference: &Path, base: Option<&Path>) -> Result<ResolvedModel, S
             .map_or("model.urdf".into(), |n| n.to_string_lossy().into_owned()),
         reference: text.into_owned(),
     })
+}
+
+/// The text of the URDF file at `path`: a regular file (a directory, a FIFO or a device such
+/// as `/dev/zero` is refused before it is opened, so nothing blocks or reads without end) of
+/// at most [`crate::model::MAX_BYTES`] (at most that many bytes plus one are read, whatever
+/// the file grows to meanwhile).
+fn read_model_file(path: &Path) -> Result<String, SimError> {
+    use std::io::Read;
+    let limit = crate::model::MAX_BYTES;
+    let problem = |problem: String| SimError::ModelFile {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let io_error = |e: std::io::Error| SimError::Urdf {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let meta = match std::fs::metadata(path) {
+        Ok(meta) => meta,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(SimError::ModelNotFound {
+                path: path.to_path_buf(),
+            });
+        }
+        Err(e) => return Err(io_error(e)),
+    };
+    if !meta.is_file() {
+        return Err(problem(format!(
+            "not a regular file ({})",
+            file_kind(&meta.file_type())
+        )));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(limit as u64 + 1).read_to_end(&mut bytes))
+        .map_err(io_error)?;
+    if bytes.len() > limit {
+        return Err(problem(format!(
+            "larger than the limit of {limit} bytes ({} MiB) for a URDF",
+            limit >> 20
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| SimError::Urdf {
+        path: path.to_path_buf(),
+        message: format!("not UTF-8 text: {e}"),
+    })
+}
+
+/// What a file that is not a regular file is, for messages.
+fn file_kind(t: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a directory"
+    } else {
+        "of an unknown kind"
+    }
 }

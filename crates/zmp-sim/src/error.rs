@@ -12,6 +12,15 @@ pub enum SimError {
         /// The path that was tried (after resolving it against the base directory).
         path: PathBuf,
     },
+    /// The model path is not a regular file (a directory, a FIFO, a device), or it is
+    /// larger than [`crate::model::MAX_BYTES`]: it is not read.
+    #[error("model file {path}: {problem}")]
+    ModelFile {
+        /// The path (after resolving it against the base directory).
+        path: PathBuf,
+        /// What it is instead, or how large.
+        problem: String,
+    },
     /// The URDF file could not be read or parsed.
     #[error("cannot parse URDF {path}: {message}")]
     Urdf {
@@ -27,14 +36,6 @@ pub enum SimError {
         path: PathBuf,
         /// What is wrong with it.
         message: String,
-    },
-    /// A link has a negative mass.
-    #[error("link `{link}` has a negative mass ({mass} kg)")]
-    NegativeMass {
-        /// The link's name.
-        link: String,
-        /// Its mass, kg.
-        mass: f64,
     },
     /// A joint that the configuration names (or the controller needs) is not in the model.
     #[error("joint `{name}` not found in the model (its actuated joints are: {available})")]

@@ -93,7 +93,7 @@ fn a_negative_mass_in_the_urdf_is_named() {
         panic!("must be refused")
     };
     assert!(
-        matches!(&err, SimError::NegativeMass { link, .. } if link == "shank"),
+        matches!(&err, SimError::Model { .. }) && err.to_string().contains("link `shank`"),
         "{err}"
     );
     std::fs::remove_dir_all(&dir).ok();

@@ -85,13 +85,11 @@ fn a_valid_small_model_loads() {
 #[test]
 fn negative_mass_is_named() {
     let err = RobotModel::from_urdf_str(&tiny("-0.2", "0 1 0"), "tiny.urdf").unwrap_err();
-    match err {
-        SimError::NegativeMass { link, mass } => {
-            assert_eq!(link, "foot");
-            assert_eq!(mass, -0.2);
-        }
-        other => panic!("wrong error {other}"),
-    }
+    assert!(matches!(err, SimError::Model { .. }), "{err}");
+    assert_eq!(
+        err.to_string(),
+        "model tiny.urdf: link `foot`: <mass value> must be finite and >= 0 (got -0.2)"
+    );
 }
 
 #[test]

@@ -4,14 +4,16 @@
 //! default documented on it, a misspelt field is an error. A configuration that names only a
 //! model and a duration runs with the defaults of every joint. Units are SI (s, m, kg, N,
 //! N m, N m s, rad); [`SimConfig::validate`] checks every number that does not need the
-//! model, and [`crate::Simulation`] checks the rest against it (joint names, friction, the
-//! motor limit of a joint without `<limit effort>`).
+//! model, [`SimConfig::validate_for`] the joint names and angles against the model, and
+//! [`crate::Simulation`] the motor limit of a joint without `<limit effort>`.
 //!
 //! - [`waveform`]: [`Waveform`], signals of time;
 //! - [`joints`]: per-joint motor, friction, initial angle and servo ([`JointConfig`]);
 //! - [`sensors`]: FSR cells and encoders;
 //! - [`control`]: what drives the ankle;
-//! - [`scene`]: ground, disturbances, fall detection.
+//! - [`scene`]: ground, disturbances, fall detection;
+//! - `joint_limits`: [`SimConfig::validate_for`], the configuration against the model's
+//!   joints and their limits.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -20,6 +22,7 @@ use serde::{Deserialize, Serialize};
 use zmp_core::{ControllerSettings, TangentialForce};
 
 pub mod control;
+mod joint_limits;
 pub mod joints;
 pub mod scene;
 pub mod sensors;

@@ -101,6 +101,26 @@ impl Waveform {
         }
     }
 
+    /// The values that bound the waveform, each with the key that sets it: its least and
+    /// greatest value over all time, after a value that must itself lie between them (the
+    /// sine's offset, so that an offset out of range is named before its amplitude).
+    pub(crate) fn extremes(&self) -> [(f64, &'static str); 3] {
+        match *self {
+            Self::Constant { value } => [(value, "value"); 3],
+            Self::Step { before, after, .. } => {
+                [(before, "before"), (before, "before"), (after, "after")]
+            }
+            Self::Sine {
+                offset, amplitude, ..
+            } => [
+                (offset, "offset"),
+                (offset - amplitude.abs(), "amplitude"),
+                (offset + amplitude.abs(), "amplitude"),
+            ],
+            Self::Sawtooth { low, high, .. } => [(low, "low"), (low, "low"), (high, "high")],
+        }
+    }
+
     pub(crate) fn check(&self, field: &str) -> Result<(), crate::SimError> {
         let finite = match *self {
             Self::Constant { value } => value.is_finite(),

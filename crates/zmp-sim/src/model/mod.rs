@@ -11,6 +11,12 @@
 //! - massless fixed children named `point_<NAME>` are named points for disturbances;
 //! - `<dynamics damping friction>` is the default viscous (N m s/rad) and Coulomb (N m) joint
 //!   friction, `<limit effort>` the default torque limit (N m).
+//!
+//! What is refused, each error naming the link or joint: text larger than [`MAX_BYTES`] or
+//! nested deeper than [`MAX_DEPTH`] (module `xml`); anything but a tree of links with one root
+//! (module `tree`); a fixed link with mass or with joints below it; a value that is not physical
+//! or not in the plane, within [`LENGTH_TOLERANCE`], [`ANGLE_TOLERANCE`] and
+//! [`INERTIA_TOLERANCE`] (module `checks`).
 
 use std::path::{Path, PathBuf};
 
@@ -18,6 +24,15 @@ use zmp_core::any::{AnyChain, MAX_LINKS};
 use zmp_core::{Chain, Foot, Link, ModelError, Sagittal, Sole, SolePoint};
 
 use crate::SimError;
+
+mod checks;
+mod tree;
+mod xml;
+
+pub use checks::{ANGLE_TOLERANCE, INERTIA_TOLERANCE, LENGTH_TOLERANCE};
+pub use xml::{MAX_BYTES, MAX_DEPTH};
+
+use tree::Tree;
 
 /// A rigid body of the model: its mass properties in its own (URDF link) frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,10 +103,6 @@ fn model_err(path: &Path, message: impl Into<String>) -> SimError {
     }
 }
 
-fn is_zero_rpy(pose: &urdf_rs::Pose) -> bool {
-    pose.rpy.iter().all(|v| *v == 0.0)
-}
-
 impl RobotModel {
     /// Loads a model from a URDF file, or a built-in one (`builtin:leg`, see
     /// [`crate::builtin`]); a relative path is relative to the working directory.
@@ -99,47 +110,33 @@ impl RobotModel {
         crate::builtin::resolve(path.as_ref(), Some(Path::new(""))).map(|r| r.model)
     }
 
-    /// Parses a model from URDF text; `path` only names it in errors.
+    /// Parses a model from URDF text; `path` only names it in errors. The text is refused
+    /// past [`MAX_BYTES`] or nested past [`MAX_DEPTH`] before the URDF parser sees it.
     pub fn from_urdf_str(text: &str, path: impl AsRef<Path>) -> Result<Self, SimError> {
         let path = path.as_ref();
-        let robot = urdf_rs::read_from_string(text).map_err(|e| SimError::Urdf {
+        let urdf_err = |message: String| SimError::Urdf {
             path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        Self::from_robot(&robot, path)
+            message,
+        };
+        xml::check_limits(text).map_err(urdf_err)?;
+        let robot = urdf_rs::read_from_string(text).map_err(|e| urdf_err(e.to_string()))?;
+        Self::from_robot(&robot, path).map_err(|message| model_err(path, message))
     }
 
-    fn from_robot(robot: &urdf_rs::Robot, path: &Path) -> Result<Self, SimError> {
+    /// The model of a parsed URDF: the tree checked (module `tree`), every value checked
+    /// (module `checks`), then the chain walked from the root along its actuated joints.
+    fn from_robot(robot: &urdf_rs::Robot, path: &Path) -> Result<Self, String> {
+        let tree = Tree::new(robot)?;
         for link in &robot.links {
-            let mass = link.inertial.mass.value;
-            if mass < 0.0 || !mass.is_finite() {
-                return Err(SimError::NegativeMass {
-                    link: link.name.clone(),
-                    mass,
-                });
-            }
+            checks::link(link)?;
         }
-        let find_link = |name: &str| robot.links.iter().find(|l| l.name == name);
-        let roots: Vec<&urdf_rs::Link> = robot
-            .links
-            .iter()
-            .filter(|l| !robot.joints.iter().any(|j| j.child.link == l.name))
-            .collect();
-        let [root] = roots.as_slice() else {
-            return Err(model_err(
-                path,
-                format!("expected exactly one root link, found {}", roots.len()),
-            ));
-        };
-
-        let body_of = |link: &urdf_rs::Link| -> Result<BodySpec, SimError> {
+        for joint in &robot.joints {
+            checks::joint(joint)?;
+        }
+        let root = tree.root;
+        let body_of = |link: &urdf_rs::Link| -> Result<BodySpec, String> {
+            checks::planar_body(link)?;
             let inertial = &link.inertial;
-            if !is_zero_rpy(&inertial.origin) {
-                return Err(model_err(
-                    path,
-                    format!("link `{}`: inertial rpy must be 0", link.name),
-                ));
-            }
             let i = &inertial.inertia;
             Ok(BodySpec {
                 name: link.name.clone(),
@@ -157,37 +154,15 @@ impl RobotModel {
         let mut joints = Vec::new();
         let mut corner_slots: [Option<[f64; 3]>; 4] = [None; 4];
         let mut points = Vec::new();
-        let mut current = root.name.clone();
+        let mut current = root;
         loop {
             let body_index = bodies.len() - 1;
             let mut next: Option<(&urdf_rs::Joint, &urdf_rs::Link)> = None;
-            for joint in robot.joints.iter().filter(|j| j.parent.link == current) {
-                let child = find_link(&joint.child.link).ok_or_else(|| {
-                    model_err(
-                        path,
-                        format!(
-                            "joint `{}`: unknown child `{}`",
-                            joint.name, joint.child.link
-                        ),
-                    )
-                })?;
-                if !is_zero_rpy(&joint.origin) {
-                    return Err(model_err(
-                        path,
-                        format!("joint `{}`: origin rpy must be 0", joint.name),
-                    ));
-                }
+            for &joint in tree.joints_from(&current.name) {
+                let child = tree.child(joint);
                 match joint.joint_type {
                     urdf_rs::JointType::Fixed => {
-                        if child.inertial.mass.value > 0.0 {
-                            return Err(model_err(
-                                path,
-                                format!(
-                                    "fixed link `{}` has mass: merge it into `{current}`",
-                                    child.name
-                                ),
-                            ));
-                        }
+                        fixed_leaf(&tree, joint, child, current)?;
                         let offset = *joint.origin.xyz;
                         if let Some(k) = child.name.strip_prefix("corner_") {
                             let slot = k
@@ -195,12 +170,9 @@ impl RobotModel {
                                 .ok()
                                 .filter(|k| *k < 4 && body_index == 0)
                                 .ok_or_else(|| {
-                                    model_err(
-                                        path,
-                                        format!(
-                                            "`{}`: corners are corner_0..corner_3 on the foot",
-                                            child.name
-                                        ),
+                                    format!(
+                                        "`{}`: corners are corner_0..corner_3 on the foot",
+                                        child.name
                                     )
                                 })?;
                             corner_slots[slot] = Some(offset);
@@ -213,42 +185,25 @@ impl RobotModel {
                         }
                     }
                     urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                        if next.is_some() {
-                            return Err(model_err(
-                                path,
-                                format!(
-                                    "link `{current}` carries two actuated joints: only a serial chain is supported"
-                                ),
+                        if let Some((first, _)) = next {
+                            return Err(format!(
+                                "link `{}` carries two actuated joints, `{}` and `{}`: only a \
+                                 serial chain is supported",
+                                current.name, first.name, joint.name
                             ));
                         }
                         next = Some((joint, child));
                     }
                     _ => {
-                        return Err(model_err(
-                            path,
-                            format!(
-                                "joint `{}`: only revolute, continuous and fixed joints are supported",
-                                joint.name
-                            ),
+                        return Err(format!(
+                            "joint `{}`: only revolute, continuous and fixed joints are supported",
+                            joint.name
                         ));
                     }
                 }
             }
             let Some((joint, child)) = next else { break };
-            let axis = *joint.axis.xyz;
-            if axis != [0.0, 1.0, 0.0] {
-                return Err(model_err(
-                    path,
-                    format!(
-                        "joint `{}`: the axis must be `0 1 0` (+y), not {axis:?}",
-                        joint.name
-                    ),
-                ));
-            }
-            let limits = match joint.joint_type {
-                urdf_rs::JointType::Revolute => Some([joint.limit.lower, joint.limit.upper]),
-                _ => None,
-            };
+            let limits = checks::actuated(joint)?;
             let dynamics = joint.dynamics.clone().unwrap_or_default();
             joints.push(JointSpec {
                 name: joint.name.clone(),
@@ -259,39 +214,48 @@ impl RobotModel {
                 friction: dynamics.friction,
             });
             bodies.push(body_of(child)?);
-            current = child.name.clone();
+            current = child;
         }
         if joints.is_empty() {
-            return Err(model_err(path, "no revolute joint below the root link"));
+            return Err("no revolute joint below the root link".into());
         }
 
         let mut corners3 = [[0.0; 3]; 4];
         for (k, slot) in corner_slots.iter().enumerate() {
-            corners3[k] = slot.ok_or_else(|| {
-                model_err(path, format!("corner sensor link `corner_{k}` is missing"))
-            })?;
+            corners3[k] =
+                slot.ok_or_else(|| format!("corner sensor link `corner_{k}` is missing"))?;
         }
         let ankle_height = -corners3[0][2];
-        if corners3.iter().any(|c| (c[2] + ankle_height).abs() > 1e-9) {
-            return Err(model_err(
-                path,
-                "the corner sensors must lie on one plane z = -h",
-            ));
+        if corners3
+            .iter()
+            .any(|c| (c[2] + ankle_height).abs() > checks::LENGTH_TOLERANCE)
+        {
+            return Err("the corner sensors must lie on one plane z = -h".into());
         }
         let sole = root
             .visual
             .iter()
             .find(|v| v.name.as_deref() == Some("sole"))
-            .ok_or_else(|| model_err(path, "the foot has no <visual name=\"sole\"> box"))?;
+            .ok_or_else(|| {
+                format!(
+                    "link `{}` (the foot) has no <visual name=\"sole\"> box",
+                    root.name
+                )
+            })?;
         let urdf_rs::Geometry::Box { size } = &sole.geometry else {
-            return Err(model_err(path, "the sole visual must be a box"));
+            return Err("the sole visual must be a box".into());
         };
         let (o, s) = (*sole.origin.xyz, **size);
-        if ((o[2] - 0.5 * s[2]) + ankle_height).abs() > 1e-9 {
-            return Err(model_err(
-                path,
-                "the bottom of the sole box is not on the corner sensors' plane",
-            ));
+        checks::unrotated(
+            &format!("link `{}`: the sole <visual> <origin>", root.name),
+            &sole.origin,
+        )?;
+        checks::finite("the sole box size", &s)?;
+        if s.iter().any(|v| *v <= 0.0) {
+            return Err(format!("the sole box size must be > 0 (got {s:?})"));
+        }
+        if ((o[2] - 0.5 * s[2]) + ankle_height).abs() > checks::LENGTH_TOLERANCE {
+            return Err("the bottom of the sole box is not on the corner sensors' plane".into());
         }
         let sole = Sole {
             heel: o[0] - 0.5 * s[0],
@@ -413,4 +377,28 @@ impl RobotModel {
         chain.validate().map_err(SimError::Chain)?;
         Ok(chain)
     }
+}
+
+/// A fixed joint's child is a massless leaf (a corner sensor, a named point or a marker):
+/// anything hanging below it, or a mass on it, would be left out of the chain.
+fn fixed_leaf(
+    tree: &Tree<'_>,
+    joint: &urdf_rs::Joint,
+    child: &urdf_rs::Link,
+    parent: &urdf_rs::Link,
+) -> Result<(), String> {
+    if child.inertial.mass.value > 0.0 {
+        return Err(format!(
+            "fixed link `{}` has mass: merge it into `{}`",
+            child.name, parent.name
+        ));
+    }
+    if let Some(below) = tree.joints_from(&child.name).first() {
+        return Err(format!(
+            "fixed link `{}` (on joint `{}`) carries joint `{}`: a fixed link must be a leaf \
+             (a corner sensor, a named point or a marker)",
+            child.name, joint.name, below.name
+        ));
+    }
+    Ok(())
 }

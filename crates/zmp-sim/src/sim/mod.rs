@@ -101,10 +101,7 @@ impl Simulation {
         config.validate()?;
         let chain = model.any_chain(config.gravity)?;
         let dof = model.dof();
-        // Every configured joint must be one of the model's.
-        for name in config.joints.keys() {
-            model.joint_index(name)?;
-        }
+        config.validate_for(&model)?;
         let joint_cfgs: Vec<_> = model.joints.iter().map(|j| config.joint(&j.name)).collect();
 
         let dt = config.dt;
