@@ -143,7 +143,7 @@ fn read_model_file(path: &Path) -> Result<String, SimError> {
     if !meta.is_file() {
         return Err(problem(format!(
             "not a regular file ({})",
-            file_kind(&meta.file_type())
+            file_kind(meta.file_type())
         )));
     }
     let mut bytes = Vec::new();
@@ -163,7 +163,7 @@ fn read_model_file(path: &Path) -> Result<String, SimError> {
 }
 
 /// What a file that is not a regular file is, for messages.
-fn file_kind(t: &std::fs::FileType) -> &'static str {
+fn file_kind(t: std::fs::FileType) -> &'static str {
     #[cfg(unix)]
     {
         use std::os::unix::fs::FileTypeExt;
