@@ -24,6 +24,9 @@ pub enum Command {
     Validate {
         /// Scenario file or built-in name.
         scenario: String,
+        /// The most physics steps (ticks × substeps) a run may take.
+        #[arg(long, default_value_t = zmp_sim::DEFAULT_MAX_STEPS)]
+        max_steps: u64,
     },
     /// List the built-in scenarios and models.
     List,
@@ -59,6 +62,9 @@ pub struct RunArgs {
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// The most physics steps (ticks × substeps) the run may take.
+    #[arg(long, default_value_t = zmp_sim::DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
 }
 
 /// `zmp sweep`.
@@ -76,6 +82,9 @@ pub struct SweepArgs {
     /// Write to this file instead of stdout.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// The most physics steps (ticks × substeps) each run may take.
+    #[arg(long, default_value_t = zmp_sim::DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
 }
 
 /// Output format of a sweep.

@@ -1,16 +1,24 @@
 //! The simulator from Python: `zmp.run_scenario` runs a scenario exactly as `zmp run` does
 //! (zmp-scenario's runner, zmp-sim's rapier world, zmp-core's controller), with the
-//! interpreter released, and returns every signal as numpy arrays.
+//! interpreter released, and returns the signals as numpy arrays.
 
+use std::num::NonZeroU64;
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyInt, PyList, PyString};
 use pythonize::pythonize;
-use zmp_scenario::{Loaded, Options, Scenario, assets, runner::Unobserved};
+use zmp_scenario::runner::Every;
+use zmp_scenario::{Flow, Loaded, Observer, Options, Scenario, Tick, assets};
+use zmp_sim::signals::Column;
 
 use crate::errors::{self, Kind};
+
+/// How often a running scenario looks for a pending signal (Ctrl-C), wall time.
+const SIGNAL_CHECK: Duration = Duration::from_millis(10);
 
 /// A scenario from a dict (the TOML structure, converted directly: an error names the key
 /// path), a TOML text, a path or a built-in name.
@@ -36,6 +44,89 @@ fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py,
     pythonize(py, v).map_err(|e| errors::err(Kind::Input, e.to_string()))
 }
 
+/// The integer keyword `name` in `min..=u64::MAX`: anything else (negative, too large, not
+/// an integer) is a `zmp.ConfigError` naming it, not an `OverflowError` or `TypeError`.
+fn count(value: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<u64> {
+    let refused = || {
+        errors::err(
+            Kind::Config,
+            format!(
+                "`{name}` must be an integer in {min}..={} (got {})",
+                u64::MAX,
+                value.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+            ),
+        )
+    };
+    if !value.is_instance_of::<PyInt>() {
+        return Err(refused());
+    }
+    match value.extract::<u64>() {
+        Ok(v) if v >= min => Ok(v),
+        _ => Err(refused()),
+    }
+}
+
+/// The observer of a run from Python: the selected columns of every `every`-th tick, and a
+/// look for pending signals every [`SIGNAL_CHECK`].
+struct Collect {
+    columns: Vec<(Column, Vec<f64>)>,
+    every: Every,
+    checked: Instant,
+    /// The signal handler's exception (e.g. `KeyboardInterrupt`) that stopped the run, or an
+    /// allocation refused.
+    error: Option<PyErr>,
+}
+
+impl Observer for Collect {
+    fn start(&mut self, total: u64) {
+        let rows = total.div_ceil(self.every.0.get());
+        for (_, values) in &mut self.columns {
+            let reserved = usize::try_from(rows)
+                .ok()
+                .and_then(|n| values.try_reserve_exact(n).ok());
+            if reserved.is_none() {
+                self.error = Some(errors::err(
+                    Kind::Simulation,
+                    format!(
+                        "cannot hold {rows} rows × {} columns of samples: select fewer \
+                         `columns` or keep every n-th tick with `every`",
+                        self.columns.len()
+                    ),
+                ));
+                return;
+            }
+        }
+    }
+
+    fn tick(&mut self, tick: &Tick<'_>) -> Flow {
+        if self.error.is_some() {
+            return Flow::Stop;
+        }
+        if self.every.keeps(tick.done) {
+            for (column, values) in &mut self.columns {
+                values.push(column.read(tick.sample));
+            }
+        }
+        if self.checked.elapsed() >= SIGNAL_CHECK {
+            self.checked = Instant::now();
+            if let Err(e) = Python::attach(|py| py.check_signals()) {
+                self.error = Some(e);
+                return Flow::Stop;
+            }
+        }
+        Flow::Continue
+    }
+}
+
+/// The message of a panic's payload.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic without a message".into())
+}
+
 /// Runs a scenario to its end (or its fall) like `zmp run`, paper Sections 3–4 in the rapier
 /// simulation.
 ///
@@ -43,50 +134,123 @@ fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py,
 /// "sim": {...}}`), a TOML text, a path to a `.toml` file, or a built-in name such as
 /// `"momentum-zero"` (see `builtin_scenarios()`). Models are `builtin:<name>` or paths
 /// relative to the file's directory (dicts and strings: the working directory).
-/// `seed` overrides the scenario's seed; `mcap` writes the same log `zmp run -o` writes.
+/// `seed` overrides the scenario's seed; `mcap` writes the same log `zmp run -o` writes (all
+/// ticks, all signals, whatever `columns` and `every` say).
+///
+/// `columns`: the column paths to return (default: every column of the model, see
+/// `zmp.signals(joint_names)`); `every`: keep ticks 1, 1 + n, 1 + 2n, ... only (default 1,
+/// every tick); `max_steps`: the most physics steps (ticks × substeps) the run may take
+/// (default the CLI's, `zmp run --max-steps`; a longer run, or one of no tick, is a
+/// `zmp.ConfigError` before anything runs).
+///
+/// **Memory**: the samples returned are 8 bytes per column per kept tick, reserved at the
+/// start; nothing else grows with the duration. A 1-knee leg has 60-odd columns (about
+/// 500 B per tick: 290 MB for 600 s at 1 ms); `columns=["momentum.true"], every=10` takes
+/// 0.8 B per tick.
 ///
 /// Returns a dict: `samples` (column path → `(T,)` float array: the MCAP message path without
 /// its leading slash, e.g. `momentum.true`, `joints.knee.angle`, `corner_forces.raw[0]`; SI
 /// units: s, rad, rad/s, N, m, N m s, N m; `sim.status` holds the controller's bits),
 /// `joint_names` (the URDF joints in chain order), `events` (list of dicts), `summary`
-/// (the figures `zmp run` prints), `expectations` (verdicts), `fall_time` (s or None) and
-/// `metadata`. Everything in it pickles. Raises `zmp.ConfigError` for a bad scenario,
-/// `zmp.ModelError` for a bad model.
+/// (the figures `zmp run` prints, over every tick), `expectations` (verdicts), `fall_time`
+/// (s or None) and `metadata`. Everything in it pickles. Raises `zmp.ConfigError` for a bad
+/// scenario or keyword, `zmp.ModelError` for a bad model, `zmp.InputError` for an unknown
+/// column; Ctrl-C stops the run within about 10 ms (the log, if any, is finished) and raises
+/// `KeyboardInterrupt`. A failure inside the simulator is a `zmp.SimulationError`, never a
+/// `PanicException`.
 #[pyfunction]
-#[pyo3(signature = (scenario, seed = None, mcap = None))]
+#[pyo3(signature = (scenario, seed = None, mcap = None, *, columns = None, every = None, max_steps = None))]
 pub fn run_scenario<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    seed: Option<u64>,
+    seed: Option<&Bound<'py, PyAny>>,
     mcap: Option<PathBuf>,
+    columns: Option<Vec<String>>,
+    every: Option<&Bound<'py, PyAny>>,
+    max_steps: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    catch_unwind(AssertUnwindSafe(|| {
+        run_scenario_inner(py, scenario, seed, mcap, columns, every, max_steps)
+    }))
+    .unwrap_or_else(|payload| {
+        Err(errors::err(
+            Kind::Simulation,
+            format!(
+                "internal error (a bug in zmp, please report it): {}",
+                panic_message(payload.as_ref())
+            ),
+        ))
+    })
+}
+
+fn run_scenario_inner<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    seed: Option<&Bound<'py, PyAny>>,
+    mcap: Option<PathBuf>,
+    columns: Option<Vec<String>>,
+    every: Option<&Bound<'py, PyAny>>,
+    max_steps: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let seed = seed.map(|s| count(s, "seed", 0)).transpose()?;
+    let every = every.map_or(Ok(1), |e| count(e, "every", 1))?;
+    let every = Every(NonZeroU64::new(every).unwrap_or(NonZeroU64::MIN));
+    let max_steps =
+        max_steps.map_or(Ok(zmp_sim::DEFAULT_MAX_STEPS), |m| count(m, "max_steps", 1))?;
     let loaded = load(scenario)?;
+    let joint_names = loaded
+        .model()
+        .map_err(errors::scenario)?
+        .model
+        .joint_names();
+    let all = zmp_sim::signals::columns(&joint_names);
+    let selected = match columns {
+        None => all,
+        Some(names) => {
+            let mut out = Vec::with_capacity(names.len());
+            for name in names {
+                let Some(c) = all.iter().find(|c| c.path == name) else {
+                    let available: Vec<&str> = all.iter().map(|c| c.path.as_str()).collect();
+                    return Err(errors::input(format!(
+                        "no column `{name}`; the columns are: {}",
+                        available.join(", ")
+                    )));
+                };
+                out.push(c.clone());
+            }
+            out
+        }
+    };
     let options = Options {
         seed,
         mcap: mcap.as_deref(),
+        max_steps,
+    };
+    let mut collect = Collect {
+        columns: selected.into_iter().map(|c| (c, Vec::new())).collect(),
+        every,
+        checked: Instant::now(),
+        error: None,
     };
     let outcome = py
-        .detach(|| zmp_scenario::run(&loaded, &options, &mut Unobserved))
+        .detach(|| zmp_scenario::run(&loaded, &options, &mut collect))
         .map_err(errors::scenario)?;
+    if let Some(e) = collect.error {
+        return Err(e);
+    }
     // One array per column of zmp-sim's signal table, keyed by its column path (the MCAP
     // message path without the leading slash: `momentum.true`, `joints.knee.angle`).
     let samples = PyDict::new(py);
-    for column in zmp_sim::signals::columns(&outcome.joint_names) {
-        let values: Vec<f64> = outcome
-            .output
-            .samples
-            .iter()
-            .map(|s| column.read(s))
-            .collect();
+    for (column, values) in collect.columns {
         samples.set_item(column.path, values.into_pyarray(py))?;
     }
     let out = PyDict::new(py);
     out.set_item("samples", samples)?;
     out.set_item("joint_names", outcome.joint_names.clone())?;
-    out.set_item("events", to_py(py, &outcome.output.events)?)?;
+    out.set_item("events", to_py(py, &outcome.events)?)?;
     out.set_item("summary", to_py(py, &outcome.summary)?)?;
     out.set_item("expectations", to_py(py, &outcome.verdicts)?)?;
-    out.set_item("fall_time", outcome.output.fall_time)?;
+    out.set_item("fall_time", outcome.fall_time)?;
     out.set_item("metadata", to_py(py, &outcome.metadata)?)?;
     Ok(out)
 }

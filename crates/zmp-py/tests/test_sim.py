@@ -144,3 +144,90 @@ def test_results_pickle():
     back = pickle.loads(pickle.dumps(result))
     np.testing.assert_array_equal(back["samples"]["momentum.true"], result["samples"]["momentum.true"])
     assert back["summary"] == result["summary"]
+
+
+def with_sim(extra: str) -> str:
+    """SCENARIO with `extra` lines added to its [sim] table."""
+    return SCENARIO.replace("seed = 11", "seed = 11\n" + extra)
+
+
+@pytest.mark.parametrize("change, key", [
+    ("duration = 1e9", "sim.duration"),
+    ("duration = 1e300", "sim.duration"),
+    ("dt = 1e-300", "sim.dt"),
+    ("substeps = 1000000", "sim.substeps"),
+])
+def test_too_long_a_run_is_a_config_error(change, key):
+    """It aborted the interpreter allocating 376 TB, raised PanicException ("capacity
+    overflow") or hung."""
+    text = SCENARIO.replace("duration = 0.25", change) if change.startswith("duration") else with_sim(change)
+    with pytest.raises(zmp.ConfigError, match=rf"`{key}`.*over the limit of 100000000"):
+        zmp.run_scenario(text)
+
+
+def test_a_run_of_no_tick_is_a_config_error():
+    """`dt = 100` with a short duration ran no tick and passed every expectation."""
+    with pytest.raises(zmp.ConfigError, match=r"`sim\.dt`.*no tick"):
+        zmp.run_scenario(with_sim("dt = 100.0"))
+
+
+def test_max_steps_moves_the_limit():
+    # 250 ticks × 4 substeps = 1000 physics steps.
+    with pytest.raises(zmp.ConfigError, match="over the limit of 999"):
+        zmp.run_scenario(SCENARIO, max_steps=999)
+    assert len(zmp.run_scenario(SCENARIO, max_steps=1000)["samples"]["sim.time"]) == 250
+
+
+@pytest.mark.parametrize("keyword, value", [
+    ("seed", -1), ("seed", 2**64), ("seed", 1.5), ("seed", "3"),
+    ("every", 0), ("every", -2), ("every", 2**70),
+    ("max_steps", 0), ("max_steps", -1), ("max_steps", 2**64),
+])
+def test_out_of_range_counts_are_config_errors(keyword, value):
+    """A negative or too large seed raised OverflowError."""
+    with pytest.raises(zmp.ConfigError, match=rf"`{keyword}` must be an integer"):
+        zmp.run_scenario(SCENARIO, **{keyword: value})
+
+
+def test_columns_and_decimation():
+    full = zmp.run_scenario(SCENARIO)
+    part = zmp.run_scenario(SCENARIO, columns=["sim.time", "joints.knee.angle"], every=10)
+    assert list(part["samples"]) == ["sim.time", "joints.knee.angle"]
+    for k, v in part["samples"].items():
+        assert len(v) == 25
+        np.testing.assert_array_equal(v, full["samples"][k][::10], err_msg=k)
+    # The summary is over every tick whatever is returned.
+    assert part["summary"] == full["summary"]
+    assert len(zmp.run_scenario(SCENARIO, every=1000)["samples"]["sim.time"]) == 1
+    with pytest.raises(zmp.InputError, match=r"no column `joints\.hip\.angle`.*joints\.knee\.angle"):
+        zmp.run_scenario(SCENARIO, columns=["joints.hip.angle"])
+
+
+def test_memory_is_documented():
+    doc = zmp.run_scenario.__doc__
+    assert "**Memory**" in doc and "8 bytes per column per kept tick" in doc
+
+
+def test_ctrl_c_interrupts_a_long_run(tmp_path):
+    """A 600 s run (about a minute) stops at SIGINT and raises KeyboardInterrupt, the log
+    finished."""
+    import signal
+    import threading
+    import time
+
+    sent = []
+
+    def interrupt():
+        time.sleep(0.5)
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    log = tmp_path / "stopped.mcap"
+    threading.Thread(target=interrupt, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        zmp.run_scenario(SCENARIO.replace("duration = 0.25", "duration = 600.0"),
+                         columns=["sim.time"], mcap=str(log))
+    latency = time.monotonic() - sent[0]
+    # 10 ms between looks for a signal; the margin is for a loaded machine.
+    assert latency < 0.5, f"{latency:.3f} s from SIGINT to KeyboardInterrupt"
+    assert log.stat().st_size > 0

@@ -36,57 +36,82 @@ pub struct Verdict {
 }
 
 impl Summary {
-    /// Checks the scenario's expectations against this summary.
+    /// Checks the scenario's expectations against this summary. An expectation on a figure
+    /// with no data fails, and every expectation fails on a run of no tick (nothing was
+    /// shown, so nothing holds).
     pub fn check(&self, e: &Expectations) -> Vec<Verdict> {
+        let ran = self.ticks > 0;
         let mut out = Vec::new();
-        let mut max = |key, value: f64, bound: Option<f64>| {
-            if let Some(b) = bound {
-                out.push(Verdict {
+        let mut push = |key, ok: Option<bool>, detail: String| {
+            out.push(match ok {
+                Some(ok) if ran => Verdict { key, ok, detail },
+                _ => Verdict {
                     key,
-                    ok: value <= b,
-                    detail: format!("{value:.4e} <= {b:.4e}"),
-                });
+                    ok: false,
+                    detail: if ran {
+                        detail
+                    } else {
+                        "no data: the run has no tick".into()
+                    },
+                },
+            });
+        };
+        let mut max = |key, value: Option<f64>, bound: Option<f64>, none: &str| {
+            if let Some(b) = bound {
+                match value {
+                    Some(v) => push(key, Some(v <= b), format!("{v:.4e} <= {b:.4e}")),
+                    None => push(key, None, format!("no data: {none}")),
+                }
             }
         };
-        max("max_abs_k_error", self.max_abs_k_error, e.max_abs_k_error);
+        max(
+            "max_abs_k_error",
+            Some(self.max_abs_k_error),
+            e.max_abs_k_error,
+            "",
+        );
         max(
             "max_steady_state_error",
-            self.steady_state_error.abs(),
+            self.steady_state_error.map(f64::abs),
             e.max_steady_state_error,
+            "no tick in the last fifth of the run",
         );
-        max("max_rms_zmp_error", self.rms_zmp_error, e.max_rms_zmp_error);
+        max(
+            "max_rms_zmp_error",
+            self.rms_zmp_error,
+            e.max_rms_zmp_error,
+            "no loaded tick",
+        );
         if let Some(b) = e.max_rate_error {
             let rel = self.fitted_rate.map(|r| (r / self.gain - 1.0).abs());
-            out.push(Verdict {
-                key: "max_rate_error",
-                ok: rel.is_some_and(|r| r <= b),
-                detail: rel.map_or("no K_ref step to fit".into(), |r| {
+            push(
+                "max_rate_error",
+                rel.map(|r| r <= b),
+                rel.map_or("no K_ref step to fit".into(), |r| {
                     format!("{r:.4} <= {b:.4}")
                 }),
-            });
+            );
         }
         if let Some(b) = e.min_edge_distance {
-            let v = self.min_edge_distance;
-            out.push(Verdict {
-                key: "min_edge_distance",
-                ok: v >= b,
-                detail: format!("{v:.4e} >= {b:.4e}"),
-            });
+            match self.min_edge_distance {
+                Some(v) => push(
+                    "min_edge_distance",
+                    Some(v >= b),
+                    format!("{v:.4e} >= {b:.4e}"),
+                ),
+                None => push("min_edge_distance", None, "no data: no loaded tick".into()),
+            }
         }
         if let Some(b) = e.min_taps_survived {
             let v = self.taps_survived;
-            out.push(Verdict {
-                key: "min_taps_survived",
-                ok: v >= b,
-                detail: format!("{v} >= {b}"),
-            });
+            push("min_taps_survived", Some(v >= b), format!("{v} >= {b}"));
         }
         if let Some(b) = e.fell {
-            out.push(Verdict {
-                key: "fell",
-                ok: self.fell == b,
-                detail: format!("{} == {b}", self.fell),
-            });
+            push(
+                "fell",
+                Some(self.fell == b),
+                format!("{} == {b}", self.fell),
+            );
         }
         out
     }

@@ -1,11 +1,17 @@
 //! Running one scenario: the simulation tick by tick, the MCAP log written as it goes, the
-//! summary and the expectations at the end. Front ends watch the run through an
-//! [`Observer`] (progress bars, stop flags) and know nothing of the loop.
+//! summary computed online and the expectations at the end. Front ends watch the run through
+//! an [`Observer`] (progress bars, stop flags) and know nothing of the loop.
+//!
+//! **Memory.** The runner keeps no sample: each tick's sample goes to the log, the summary's
+//! [`Accumulator`] and the observer, then is dropped, so a run's memory does not grow with
+//! its duration (the events excepted: one per tap, fall and saturation edge). An observer
+//! that wants samples keeps what it needs, e.g. a [`Decimated`] buffer for plots.
 
 use std::collections::BTreeMap;
+use std::num::NonZeroU64;
 use std::path::Path;
 
-use zmp_sim::{Event, Sample, SimOutput};
+use zmp_sim::{DEFAULT_MAX_STEPS, Event, Sample};
 
 use crate::error::Result;
 use crate::expect::Verdict;
@@ -13,15 +19,79 @@ use crate::log::Log;
 use zmp_sim::ResolvedModel;
 
 use crate::scenario::Loaded;
-use crate::summary::Summary;
+use crate::summary::{Accumulator, Summary};
 
 /// What a run is asked to do besides simulating.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 pub struct Options<'a> {
     /// Replaces the scenario's seed.
     pub seed: Option<u64>,
     /// Writes the MCAP log there.
     pub mcap: Option<&'a Path>,
+    /// The most physics steps (ticks × substeps) the run may take; a longer run is a
+    /// configuration error before anything runs. Default [`DEFAULT_MAX_STEPS`].
+    pub max_steps: u64,
+}
+
+impl Default for Options<'_> {
+    fn default() -> Self {
+        Self {
+            seed: None,
+            mcap: None,
+            max_steps: DEFAULT_MAX_STEPS,
+        }
+    }
+}
+
+/// Every `n`-th tick: ticks `1, 1 + n, 1 + 2n, ...` (counted from 1 as [`Tick::done`] is).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Every(pub NonZeroU64);
+
+impl Every {
+    /// Whether tick `done` (1 for the first) is kept.
+    pub fn keeps(self, done: u64) -> bool {
+        done.saturating_sub(1) % self.0.get() == 0
+    }
+}
+
+/// A bounded buffer of samples for plots: every `n`-th tick, with `n` chosen from the run's
+/// length so that at most `max` samples are kept (`n = ceil(total / max)`). A line drawn
+/// through them misses what lasts less than `n` ticks.
+#[derive(Clone, Debug)]
+pub struct Decimated {
+    every: Every,
+    samples: Vec<Sample>,
+    max: usize,
+}
+
+impl Decimated {
+    /// An empty buffer keeping at most `max` (at least 1) samples of a run of `total` ticks.
+    pub fn new(total: u64, max: usize) -> Self {
+        let max = max.max(1);
+        let n = total.div_ceil(max as u64).max(1);
+        Self {
+            every: Every(NonZeroU64::new(n).unwrap_or(NonZeroU64::MIN)),
+            samples: Vec::with_capacity(max.min(usize::try_from(total).unwrap_or(max))),
+            max,
+        }
+    }
+
+    /// Takes the sample of tick `done` if it is one kept (and the buffer is not full).
+    pub fn push(&mut self, done: u64, sample: &Sample) {
+        if self.every.keeps(done) && self.samples.len() < self.max {
+            self.samples.push(sample.clone());
+        }
+    }
+
+    /// The stride, ticks.
+    pub fn every(&self) -> u64 {
+        self.every.0.get()
+    }
+
+    /// The samples kept, in time order.
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
 }
 
 /// What an observer sees after each tick.
@@ -71,11 +141,13 @@ impl Observer for Unobserved {
     }
 }
 
-/// A finished (or interrupted) run.
+/// A finished (or interrupted) run. It holds no samples: an observer keeps those it needs.
 #[derive(Clone, Debug)]
 pub struct Outcome {
-    /// The samples and events.
-    pub output: SimOutput,
+    /// The events in time order.
+    pub events: Vec<Event>,
+    /// Time of the first fall, if any, s.
+    pub fall_time: Option<f64>,
     /// The figures.
     pub summary: Summary,
     /// The expectations' verdicts.
@@ -117,29 +189,35 @@ fn metadata(loaded: &Loaded, model: &ResolvedModel) -> BTreeMap<String, String> 
 
 /// Runs `loaded` (its seed replaced by `options.seed` if given), writing the log to
 /// `options.mcap` if given. The observer may stop the run; the log is finished either way.
+/// A run of no tick or of more than `options.max_steps` physics steps is refused as a
+/// configuration error naming the key.
 pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) -> Result<Outcome> {
     let mut loaded = loaded.clone();
     if let Some(seed) = options.seed {
         loaded.scenario.sim.seed = seed;
     }
     let model = loaded.model()?;
-    let mut sim = loaded.simulation(&model)?;
+    let mut sim = loaded.simulation(&model, options.max_steps)?;
     let metadata = metadata(&loaded, &model);
     let mut log = match options.mcap {
         Some(path) => Some(Log::create(path, &model, &loaded.text, metadata.clone())?),
         None => None,
     };
     let c = sim.config().clone();
-    let total = (c.duration / c.dt).round() as u64;
+    let total = sim.ticks();
+    let mut summary = Accumulator::new(sim.model().sole, c.controller.gain, c.dt, total);
     observer.start(total);
-    let mut samples = Vec::with_capacity(usize::try_from(total).unwrap_or(0).min(1 << 20));
+    let mut done = 0;
     let mut written_events = 0;
     let mut interrupted = false;
     let mut result = Ok(());
     while !sim.is_finished() {
-        let sample = sim.step().clone();
+        sim.step();
+        let sample = sim.last_sample();
+        done += 1;
+        summary.push(sample);
         if let Some(log) = log.as_mut() {
-            result = log.sample(&sample);
+            result = log.sample(sample);
             for e in &sim.events()[written_events..] {
                 if result.is_ok() {
                     result = log.event(e);
@@ -147,13 +225,12 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
             }
         }
         written_events = sim.events().len();
-        samples.push(sample);
         if result.is_err() {
             break;
         }
         let tick = Tick {
-            sample: sim.last_sample(),
-            done: samples.len() as u64,
+            sample,
+            done,
             total,
             events: sim.events(),
         };
@@ -166,21 +243,11 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
         log.finish()?;
     }
     result?;
-    let output = SimOutput {
-        samples,
-        events: sim.events().to_vec(),
-        fall_time: sim.fall_time(),
-    };
-    let summary = Summary::of(
-        &output.samples,
-        &output.events,
-        &sim.model().sole,
-        c.controller.gain,
-        c.dt,
-    );
+    let summary = summary.finish(sim.events());
     let verdicts = summary.check(&loaded.scenario.expect);
     Ok(Outcome {
-        output,
+        events: sim.events().to_vec(),
+        fall_time: sim.fall_time(),
         summary,
         verdicts,
         metadata,

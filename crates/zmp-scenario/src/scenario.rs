@@ -135,10 +135,11 @@ impl Loaded {
             .map_err(|e| self.sim_error(e))
     }
 
-    /// Builds the simulation of `model`, turning a configuration error into one that names
-    /// the key and its place in the text.
-    pub fn simulation(&self, model: &ResolvedModel) -> Result<Simulation> {
-        Simulation::from_model(self.scenario.sim.clone(), model.model.clone())
+    /// Builds the simulation of `model`, of at most `max_steps` physics steps (ticks ×
+    /// substeps; [`zmp_sim::DEFAULT_MAX_STEPS`] unless the user raised it), turning a
+    /// configuration error into one that names the key and its place in the text.
+    pub fn simulation(&self, model: &ResolvedModel, max_steps: u64) -> Result<Simulation> {
+        Simulation::from_model_limited(self.scenario.sim.clone(), model.model.clone(), max_steps)
             .map_err(|e| self.sim_error(e))
     }
 

@@ -93,8 +93,8 @@ fn set_path(root: &mut toml::Value, dotted: &str, value: toml::Value) -> Result<
 }
 
 /// Every combination of `settings` over `base`, each built and validated (model, joints,
-/// ranges) before any runs.
-pub fn plan(base: &Loaded, settings: &[Setting]) -> Result<Vec<Combination>> {
+/// ranges, at most `max_steps` physics steps) before any runs.
+pub fn plan(base: &Loaded, settings: &[Setting], max_steps: u64) -> Result<Vec<Combination>> {
     let mut combos: Vec<Vec<(String, toml::Value)>> = vec![vec![]];
     for s in settings {
         combos = combos
@@ -127,7 +127,7 @@ pub fn plan(base: &Loaded, settings: &[Setting]) -> Result<Vec<Combination>> {
                 &format!("{} [{label}]", base.origin),
                 base.base_dir.clone(),
             )?;
-            scenario.simulation(&scenario.model()?)?;
+            scenario.simulation(&scenario.model()?, max_steps)?;
             Ok(Combination { values, scenario })
         })
         .collect()

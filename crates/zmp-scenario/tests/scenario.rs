@@ -70,7 +70,7 @@ fn a_range_error_found_after_parsing_points_at_the_value() {
     let text = BASE.replace("duration = 0.05", "duration = 0.05\ndt = -1.0");
     let loaded = parse(&text, "t.toml", None).unwrap();
     let model = loaded.model().unwrap();
-    let Err(e) = loaded.simulation(&model) else {
+    let Err(e) = loaded.simulation(&model, zmp_sim::DEFAULT_MAX_STEPS) else {
         panic!("dt = -1 accepted")
     };
     let at = location(&e);
@@ -82,7 +82,7 @@ fn a_range_error_found_after_parsing_points_at_the_value() {
 fn a_joint_the_model_lacks_is_located_at_its_table() {
     let text = format!("{BASE}\n[sim.joints.hip.servo]\nkp = 1.0\n");
     let loaded = parse(&text, "t.toml", None).unwrap();
-    let Err(e) = loaded.simulation(&loaded.model().unwrap()) else {
+    let Err(e) = loaded.simulation(&loaded.model().unwrap(), zmp_sim::DEFAULT_MAX_STEPS) else {
         panic!("a `hip` on the 2-joint leg accepted")
     };
     let at = location(&e);
@@ -142,7 +142,9 @@ fn every_builtin_parses_and_builds() {
         let loaded = load(a.name).unwrap();
         assert_eq!(loaded.origin, format!("builtin:{}", a.name));
         assert_eq!(loaded.scenario.scenario.name, a.name, "{}", a.file_name);
-        loaded.simulation(&loaded.model().unwrap()).unwrap();
+        loaded
+            .simulation(&loaded.model().unwrap(), zmp_sim::DEFAULT_MAX_STEPS)
+            .unwrap();
     }
 }
 
@@ -157,7 +159,7 @@ fn the_observer_sees_every_tick_and_can_stop_the_run() {
     let out = run(&loaded, &Options::default(), &mut all).unwrap();
     assert!(!out.interrupted);
     assert_eq!(seen.len(), 50);
-    assert_eq!(out.output.samples.len(), 50);
+    assert_eq!(out.summary.ticks, 50);
     assert!(
         seen.iter()
             .enumerate()
@@ -176,10 +178,11 @@ fn the_observer_sees_every_tick_and_can_stop_the_run() {
     let options = Options {
         seed: Some(3),
         mcap: Some(&log),
+        ..Options::default()
     };
     let out = run(&loaded, &options, &mut stop_at_ten).unwrap();
     assert!(out.interrupted);
-    assert_eq!(out.output.samples.len(), 10);
+    assert_eq!(out.summary.ticks, 10);
     assert_eq!(out.metadata["seed"], "3");
     let series = zmp_scenario::log::Series::read(&log).unwrap();
     assert_eq!(series.time.len(), 10, "the log is finished at the stop");

@@ -59,4 +59,4 @@ pub use config::{
 pub use error::SimError;
 pub use model::RobotModel;
 pub use sample::{Event, EventKind, FallReason, JointSample, Sample, SimOutput};
-pub use sim::Simulation;
+pub use sim::{DEFAULT_MAX_STEPS, Simulation};

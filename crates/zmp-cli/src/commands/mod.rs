@@ -13,7 +13,10 @@ use crate::exit::Failure;
 pub fn dispatch(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run(args) => run::run(args),
-        Command::Validate { scenario } => validate::validate(&scenario),
+        Command::Validate {
+            scenario,
+            max_steps,
+        } => validate::validate(&scenario, max_steps),
         Command::List => {
             list::list();
             Ok(())

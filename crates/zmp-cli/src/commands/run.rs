@@ -8,25 +8,40 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use zmp_scenario::log::Series;
+use zmp_scenario::runner::Decimated;
 use zmp_scenario::{Flow, Loaded, Observer, Options, Outcome, Tick, assets};
 
 use crate::cli::RunArgs;
 use crate::exit::Failure;
 use crate::plots;
 
-/// A progress bar (on a terminal) and the Ctrl-C flag.
+/// The most samples kept for the plots, whatever the run's length: a figure is 1000 px
+/// wide, so 8192 points (about 3 MB of samples) draw every pixel column several times.
+/// A bounded buffer rather than the log read back: reading a log into columns costs memory
+/// in proportion to its length again, and a second pass over the file.
+const PLOT_SAMPLES: usize = 8192;
+
+/// A progress bar (on a terminal), the Ctrl-C flag and the samples kept for the plots.
 struct Progress {
     bar: ProgressBar,
     stop: Arc<AtomicBool>,
+    /// `None` with `--no-plots`.
+    plot: Option<Decimated>,
 }
 
 impl Observer for Progress {
     fn start(&mut self, total: u64) {
         self.bar.set_length(total);
+        if let Some(plot) = &mut self.plot {
+            *plot = Decimated::new(total, PLOT_SAMPLES);
+        }
     }
 
     fn tick(&mut self, tick: &Tick<'_>) -> Flow {
         self.bar.set_position(tick.done);
+        if let Some(plot) = &mut self.plot {
+            plot.push(tick.done, tick.sample);
+        }
         if self.stop.load(Ordering::Relaxed) {
             Flow::Stop
         } else {
@@ -62,21 +77,26 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_message(stem.clone());
-    let mut progress = Progress { bar, stop };
+    let mut progress = Progress {
+        bar,
+        stop,
+        plot: (!args.no_plots).then(|| Decimated::new(0, PLOT_SAMPLES)),
+    };
     let options = Options {
         seed: args.seed,
         mcap: Some(&mcap),
+        max_steps: args.max_steps,
     };
     let outcome = zmp_scenario::run(&loaded, &options, &mut progress)?;
     progress.bar.finish_and_clear();
     let mut plot_files = Vec::new();
-    if !args.no_plots {
+    if let Some(plot) = &progress.plot {
         let dir = args
             .plots
             .unwrap_or_else(|| PathBuf::from(format!("out/{stem}-plots")));
         let series = Series::from_samples(
-            &outcome.output.samples,
-            &outcome.output.events,
+            plot.samples(),
+            &outcome.events,
             &outcome.joint_names,
             outcome.metadata.clone(),
         );

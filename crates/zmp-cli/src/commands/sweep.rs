@@ -17,11 +17,15 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .iter()
         .map(|s| sweep::parse_setting(s))
         .collect::<Result<_, _>>()?;
-    let combinations = sweep::plan(&base, &settings)?;
+    let combinations = sweep::plan(&base, &settings, args.max_steps)?;
     let rows: Vec<Result<Map<String, Value>, Failure>> = combinations
         .par_iter()
         .map(|c| {
-            let o = zmp_scenario::run(&c.scenario, &Options::default(), &mut Unobserved)?;
+            let options = Options {
+                max_steps: args.max_steps,
+                ..Options::default()
+            };
+            let o = zmp_scenario::run(&c.scenario, &options, &mut Unobserved)?;
             Ok(sweep::row(c, &o))
         })
         .collect();

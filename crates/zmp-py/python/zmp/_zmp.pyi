@@ -230,14 +230,21 @@ def run_scenario(
     scenario: Union[Dict[str, Any], str, "os.PathLike[str]"],
     seed: Optional[int] = None,
     mcap: Optional[Union[str, "os.PathLike[str]"]] = None,
+    *,
+    columns: Optional[List[str]] = None,
+    every: Optional[int] = None,
+    max_steps: Optional[int] = None,
 ) -> Dict[str, Any]:
     """Run a scenario (a dict with the TOML structure, a TOML text, a path, or a built-in name)
     in the rapier simulation exactly as ``zmp run`` does (paper Sections 3-4), the interpreter
     released. Returns ``{"samples": {column: (T,) array}, "events": [...], "summary": {...},
     "expectations": [...], "fall_time": float | None, "metadata": {...}}``; SI units. ``mcap``
-    writes the log ``zmp run -o`` writes. Raises ConfigError for a bad scenario (a dict's error
-    names the key path, e.g. ``sim.controller.gain``), ModelError for a bad model, FileError
-    when a file cannot be read or written."""
+    writes the log ``zmp run -o`` writes. ``columns`` selects the sample columns returned,
+    ``every`` keeps every n-th tick (memory: 8 bytes per column per kept tick), ``max_steps``
+    bounds ticks x substeps. Raises ConfigError for a bad scenario or keyword (a dict's error
+    names the key path, e.g. ``sim.controller.gain``), ModelError for a bad model, InputError
+    for an unknown column, FileError when a file cannot be read or written; Ctrl-C raises
+    KeyboardInterrupt within about 10 ms."""
     ...
 
 def builtin_scenarios() -> List[Tuple[str, str]]:

@@ -19,7 +19,10 @@
 
 mod control;
 mod fall;
+mod length;
 mod truth;
+
+pub use length::DEFAULT_MAX_STEPS;
 
 use std::path::Path;
 
@@ -96,9 +99,21 @@ impl Simulation {
         Self::from_model(config, resolved.model)
     }
 
-    /// Builds a simulation of an already loaded model (`config.model` is not read).
+    /// Builds a simulation of an already loaded model (`config.model` is not read), with the
+    /// default bound on its length ([`DEFAULT_MAX_STEPS`]).
     pub fn from_model(config: SimConfig, model: RobotModel) -> Result<Self, SimError> {
+        Self::from_model_limited(config, model, DEFAULT_MAX_STEPS)
+    }
+
+    /// [`Simulation::from_model`] with a run of at most `max_steps` physics steps
+    /// (ticks × substeps); a run of no tick, or of more steps, is a configuration error.
+    pub fn from_model_limited(
+        config: SimConfig,
+        model: RobotModel,
+        max_steps: u64,
+    ) -> Result<Self, SimError> {
         config.validate()?;
+        let ticks = length::ticks(&config, max_steps)?;
         let chain = model.any_chain(config.gravity)?;
         let dof = model.dof();
         // Every configured joint must be one of the model's.
@@ -203,7 +218,6 @@ impl Simulation {
             .iter()
             .map(|j| (Edge::default(), format!("{}_motor", j.name)))
             .collect();
-        let ticks = (config.duration / dt).round() as u64;
         let mut sim = Self {
             chain,
             controller,
@@ -261,6 +275,11 @@ impl Simulation {
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.tick as f64 * self.config.dt
+    }
+
+    /// The number of ticks the run lasts if no fall stops it, `round(duration / dt)`.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
     }
 
     /// Whether the run reached its duration or stopped at a fall.
@@ -367,9 +386,11 @@ impl Simulation {
     }
 
     /// Runs to the end (the duration, or a fall when `fall.stop_on_fall`), collecting every
-    /// sample and event.
+    /// sample and event: memory grows with the duration (about 370 B per tick), so long runs
+    /// should step and observe instead (zmp-scenario's runner does).
     pub fn run(mut self) -> SimOutput {
-        let mut samples = Vec::with_capacity(self.ticks.saturating_sub(self.tick) as usize);
+        // Grown as it fills: a reservation of the whole run could be refused by the allocator.
+        let mut samples = Vec::new();
         while !self.is_finished() {
             samples.push(self.step().clone());
         }
