@@ -24,7 +24,7 @@ pub(crate) fn ticks(config: &SimConfig, max_steps: u64) -> Result<u64, SimError>
         return Err(SimError::config(
             key,
             format!(
-                "gives no tick: duration = {duration} s at dt = {dt} s is {exact} ticks \
+                "gives no tick: duration = {duration:?} s at dt = {dt:?} s is {exact} ticks \
                  (round(duration / dt) must be at least 1)"
             ),
         ));
@@ -54,7 +54,7 @@ pub(crate) fn ticks(config: &SimConfig, max_steps: u64) -> Result<u64, SimError>
         return Err(SimError::config(
             key,
             format!(
-                "makes the run too long: duration = {duration} s at dt = {dt} s is {ticks_text} \
+                "makes the run too long: duration = {duration:?} s at dt = {dt:?} s is {ticks_text} \
                  ticks × {substeps} substeps = {steps_text} physics steps, over the limit of \
                  {max_steps} (raise it with `--max-steps` or `max_steps=`)"
             ),
