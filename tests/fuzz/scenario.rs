@@ -27,7 +27,7 @@ pub fn run(data: &[u8]) {
         Ok(model) => model,
         Err(e) => return check_error(&e, text),
     };
-    if let Err(e) = loaded.simulation(&model) {
+    if let Err(e) = loaded.simulation(&model, zmp_sim::DEFAULT_MAX_STEPS) {
         check_error(&e, text);
     }
 }

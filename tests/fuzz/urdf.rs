@@ -76,7 +76,7 @@ fn check_model(m: &RobotModel) {
     }
     let s = &m.sole;
     finite("sole", &[s.heel, s.toe, s.right, s.left, m.ankle_height]);
-    finite("corners", &m.corners.map(|c| [c.x, c.y]).as_flattened());
+    finite("corners", m.corners.map(|c| [c.x, c.y]).as_flattened());
     for p in &m.points {
         finite(&format!("point `{}`", p.name), &p.offset);
         assert!(p.body <= dof, "point `{}` on body {}", p.name, p.body);

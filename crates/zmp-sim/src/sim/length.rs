@@ -19,7 +19,8 @@ pub(crate) fn ticks(config: &SimConfig, max_steps: u64) -> Result<u64, SimError>
     let (duration, dt) = (config.duration, config.dt);
     let default_dt = SimConfig::default().dt;
     let exact = (duration / dt).round();
-    if !(exact >= 1.0) {
+    // NaN (from 0/0 or inf/inf) counts as no tick, like anything below 1.
+    if exact.is_nan() || exact < 1.0 {
         let key = if dt > default_dt { "dt" } else { "duration" };
         return Err(SimError::config(
             key,
