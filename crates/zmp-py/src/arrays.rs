@@ -1,10 +1,16 @@
-//! numpy in and out: one state or a trajectory, copied into contiguous rows, computed in Rust
-//! with the interpreter released for large batches.
+//! numpy in and out: one state or a trajectory, copied into contiguous rows in their logical
+//! order, computed in Rust with the interpreter released for large batches and Ctrl-C checked
+//! between chunks.
 
-use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
+use std::ops::Range;
+
+use numpy::ndarray::{ArrayD, ArrayView, Dimension, Ix1, Ix2, IxDyn, ShapeError};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArrayDescr, PyArrayDescrMethods, PyArrayLikeDyn,
+    PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
-use pyo3::types::{PyFloat, PyInt, PyList, PyTuple};
+use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyTuple};
 
 use crate::errors;
 
@@ -100,37 +106,123 @@ fn shape_text(shape: &[usize]) -> String {
     }
 }
 
-/// Reads argument `name` as `width` numbers per sample (see [`Width`]).
+/// Reads argument `name` as `width` numbers per sample (see [`Width`]), row by row whatever
+/// the memory layout (C or Fortran order, strided, reversed, either byte order). Real numbers
+/// only: a bool, a complex number, a string or an object array is `zmp.InputError`, not
+/// silently converted (numpy would turn `True` into 1.0 and drop an imaginary part).
 pub fn rows(obj: &Bound<'_, PyAny>, width: Width, name: &'static str) -> PyResult<Rows> {
+    if obj.is_instance_of::<PyBool>() {
+        return Err(not_real(name, "a bool"));
+    }
     // Fast paths for one state given as Python numbers (no numpy conversion).
     if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
         if let Ok(v) = obj.extract::<f64>() {
             return shaped(vec![v], &[], width, name);
         }
     }
-    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
-        if let Ok(v) = obj.extract::<Vec<f64>>() {
-            let len = v.len();
-            return shaped(v, &[len], width, name);
+    if let Ok(seq) = obj.cast::<PyList>() {
+        if let Some(v) = flat(seq.iter(), name)? {
+            return shaped(v, &[seq.len()], width, name);
         }
     }
-    let array = obj
+    if let Ok(seq) = obj.cast::<PyTuple>() {
+        if let Some(v) = flat(seq.iter(), name)? {
+            return shaped(v, &[seq.len()], width, name);
+        }
+    }
+    let array = match obj.cast::<PyUntypedArray>() {
+        Ok(a) => a.clone(),
+        Err(_) => numpy_asarray(obj, name)?,
+    };
+    let dtype = array.dtype();
+    // numpy's kinds: f float, i signed, u unsigned; b bool, c complex, O object, U/S text ...
+    if !matches!(dtype.kind(), b'f' | b'i' | b'u') {
+        let text = dtype.str().map(|s| s.to_string()).unwrap_or_default();
+        return Err(not_real(name, &format!("an array of dtype {text}")));
+    }
+    let array = array
         .extract::<PyArrayLikeDyn<'_, f64, AllowTypeChange>>()
-        .map_err(|e| {
-            errors::input(format!(
-                "{name} must be a number or an array of numbers (got {}): {e}",
-                obj.get_type()
-                    .name()
-                    .map(|n| n.to_string())
-                    .unwrap_or_default()
-            ))
-        })?;
+        .map_err(|e| errors::input(format!("{name} could not be read as float64: {e}")))?;
     let shape = array.shape().to_vec();
-    let data: Vec<f64> = match array.as_slice() {
-        Ok(slice) => slice.to_vec(),
-        Err(_) => array.as_array().iter().copied().collect(),
+    // `as_array` is a view in the logical (row-major) order whatever the strides; its
+    // `as_slice` is `Some` only for a C-contiguous array (numpy's own `as_slice` also takes a
+    // Fortran-ordered one, in memory order: columns for rows).
+    let view = array.as_array();
+    let data: Vec<f64> = match view.as_slice() {
+        Some(slice) => slice.to_vec(),
+        // A fixed dimension: iterating an `IxDyn` view costs ~100 ns an element.
+        None => match shape.len() {
+            1 => to_vec(view.into_dimensionality::<Ix1>()),
+            2 => to_vec(view.into_dimensionality::<Ix2>()),
+            _ => Vec::new(), // refused by `shaped`, without copying
+        },
     };
     shaped(data, &shape, width, name)
+}
+
+/// The elements of a view in logical order (`[]` if it failed to take its dimension).
+fn to_vec<D: Dimension>(view: Result<ArrayView<'_, f64, D>, ShapeError>) -> Vec<f64> {
+    view.map(|v| v.iter().copied().collect())
+        .unwrap_or_default()
+}
+
+/// A list or tuple of Python floats and ints as numbers; `None` if it holds anything else
+/// (nested sequences, numpy scalars: numpy converts those), `zmp.InputError` for a bool
+/// (which numpy would silently promote to 1.0 next to a float).
+fn flat<'py>(
+    items: impl ExactSizeIterator<Item = Bound<'py, PyAny>>,
+    name: &str,
+) -> PyResult<Option<Vec<f64>>> {
+    let mut out = Vec::with_capacity(items.len());
+    let mut numbers = true;
+    for item in items {
+        let number = item.is_instance_of::<PyFloat>() || item.is_instance_of::<PyInt>();
+        if item.is_instance_of::<PyBool>() || (!number && numpy_bool(&item)) {
+            return Err(not_real(name, "a bool in a sequence"));
+        }
+        if numbers && number {
+            match item.extract::<f64>() {
+                Ok(v) => out.push(v),
+                Err(_) => numbers = false,
+            }
+        } else {
+            numbers = false;
+        }
+    }
+    Ok(numbers.then_some(out))
+}
+
+/// `true` for a numpy bool scalar (`np.bool_`), which is no Python bool.
+fn numpy_bool(item: &Bound<'_, PyAny>) -> bool {
+    item.getattr("dtype")
+        .ok()
+        .and_then(|d| d.cast_into::<PyArrayDescr>().ok())
+        .is_some_and(|d| d.kind() == b'b')
+}
+
+/// `numpy.asarray(obj)` (no dtype forced, so that its kind can be checked).
+fn numpy_asarray<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyUntypedArray>> {
+    let ty = obj
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default();
+    let refused = |e: &dyn std::fmt::Display| {
+        errors::input(format!(
+            "{name} must be a number or an array of numbers (got {ty}): {e}"
+        ))
+    };
+    let array = numpy::get_array_module(obj.py())?
+        .call_method1("asarray", (obj,))
+        .map_err(|e| refused(&e))?;
+    array.cast_into::<PyUntypedArray>().map_err(|e| refused(&e))
+}
+
+/// `zmp.InputError`: `name` holds `what` where real numbers are wanted.
+fn not_real(name: &str, what: &str) -> PyErr {
+    errors::input(format!(
+        "{name} must hold real numbers (float or int); got {what}"
+    ))
 }
 
 /// Checks the shape of `data` against `width`.
@@ -186,27 +278,49 @@ pub fn broadcast(args: &[&Rows]) -> PyResult<Option<usize>> {
     Ok(found.map(|(t, _)| t))
 }
 
-/// Computes `k` numbers per sample for `batch` samples with `f(i, out)`, releasing the
-/// interpreter for large batches.
-pub fn compute<F>(py: Python<'_>, batch: Option<usize>, k: usize, f: F) -> Vec<f64>
+/// Rows between two checks for signals (Ctrl-C) in a long batch: about 1 to 5 ms of the
+/// slowest per-row work (a 6-link forward dynamics), well inside 0.1 s.
+pub const ROWS_PER_CHECK: usize = 4096;
+
+/// Calls `f` on consecutive ranges covering `0..t`. A batch of at least
+/// [`DETACH_THRESHOLD`] rows runs with the interpreter released, [`ROWS_PER_CHECK`] rows at a
+/// time, with Python's signal handlers run in between (`Python::check_signals`): Ctrl-C
+/// raises `KeyboardInterrupt` within milliseconds, and `f` is not called again.
+pub fn chunked<F>(py: Python<'_>, t: usize, mut f: F) -> PyResult<()>
+where
+    F: FnMut(Range<usize>) + Send,
+{
+    if t < DETACH_THRESHOLD {
+        f(0..t);
+        return Ok(());
+    }
+    for start in (0..t).step_by(ROWS_PER_CHECK) {
+        let range = start..(start + ROWS_PER_CHECK).min(t);
+        py.detach(|| f(range));
+        py.check_signals()?;
+    }
+    Ok(())
+}
+
+/// Computes `k` numbers per sample for `batch` samples with `f(i, out)`, in [`chunked`]
+/// ranges (the interpreter released, Ctrl-C honoured, for large batches).
+pub fn compute<F>(py: Python<'_>, batch: Option<usize>, k: usize, f: F) -> PyResult<Vec<f64>>
 where
     F: Fn(usize, &mut [f64]) + Send + Sync,
 {
     let t = batch.unwrap_or(1);
-    let run = || {
-        let mut out = vec![0.0; t * k];
-        if k > 0 {
-            for (i, chunk) in out.chunks_exact_mut(k).enumerate() {
+    let mut out = vec![0.0; t * k];
+    if k > 0 {
+        chunked(py, t, |range| {
+            let rows = out
+                .get_mut(range.start * k..range.end * k)
+                .unwrap_or_default();
+            for (i, chunk) in range.zip(rows.chunks_exact_mut(k)) {
                 f(i, chunk);
             }
-        }
-        out
-    };
-    if t >= DETACH_THRESHOLD {
-        py.detach(run)
-    } else {
-        run()
+        })?;
     }
+    Ok(out)
 }
 
 /// The output of `k` numbers per sample, shaped `inner` per sample: a float for one sample

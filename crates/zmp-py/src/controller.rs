@@ -9,9 +9,10 @@ use zmp_core::{
     TangentialForce, TickInput, TickOutput, any_n,
 };
 
-use crate::arrays::{DETACH_THRESHOLD, Rows, Width, broadcast, output, rows};
+use crate::arrays::{Rows, Width, broadcast, chunked, output, rows};
 use crate::errors::{self, Kind};
 use crate::leg::Leg;
+use crate::shared::{Guard, Shared};
 
 fn tick<const N: usize>(
     c: &mut Core<f64, N>,
@@ -124,21 +125,24 @@ impl StepResult {
         normal_force: f64,
         tangential_force: f64,
         gravity_moment: f64,
-        status: u8,
-    ) -> Self {
-        Self {
-            ankle_torque,
-            momentum,
-            delta_prime_law,
-            delta_prime,
-            zmp_command,
-            cop_x,
-            cop_y,
-            normal_force,
-            tangential_force,
-            gravity_moment,
-            status: Status::from_bits(status).bits(),
-        }
+        status: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        errors::guard(|| {
+            let status: u8 = errors::integer(status, "status", Kind::Input, 0..=u8::MAX)?;
+            Ok(Self {
+                ankle_torque,
+                momentum,
+                delta_prime_law,
+                delta_prime,
+                zmp_command,
+                cop_x,
+                cop_y,
+                normal_force,
+                tangential_force,
+                gravity_moment,
+                status: Status::from_bits(status).bits(),
+            })
+        })
     }
 
     /// The names of the status flags set (e.g. `("clamped", "saturated")`); empty when OK.
@@ -155,27 +159,31 @@ impl StepResult {
 
     /// Every field as a dict (plus `flags`).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        for (k, v) in FIELDS.iter().zip(self.values()) {
-            d.set_item(*k, v)?;
-        }
-        d.set_item("status", self.status)?;
-        d.set_item("flags", self.flags())?;
-        Ok(d)
+        errors::guard(|| {
+            let d = PyDict::new(py);
+            for (k, v) in FIELDS.iter().zip(self.values()) {
+                d.set_item(*k, v)?;
+            }
+            d.set_item("status", self.status)?;
+            d.set_item("flags", self.flags())?;
+            Ok(d)
+        })
     }
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
-        let s = slf.get();
-        let mut args: Vec<Bound<'py, PyAny>> = s
-            .values()
-            .iter()
-            .map(|v| pyo3::types::PyFloat::new(py, *v).into_any())
-            .collect();
-        args.push(pyo3::types::PyInt::new(py, s.status).into_any());
-        Ok((py.get_type::<Self>().into_any(), PyTuple::new(py, args)?))
+        errors::guard(|| {
+            let py = slf.py();
+            let s = slf.get();
+            let mut args: Vec<Bound<'py, PyAny>> = s
+                .values()
+                .iter()
+                .map(|v| pyo3::types::PyFloat::new(py, *v).into_any())
+                .collect();
+            args.push(pyo3::types::PyInt::new(py, s.status).into_any());
+            Ok((py.get_type::<Self>().into_any(), PyTuple::new(py, args)?))
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -204,16 +212,22 @@ impl StepResult {
 ///   torque_limit (N m), min_normal_force (N), dt (s, the tick period);
 /// - tangential_force: "momentum_derivative" (F_T = dP_x/dt, low-pass at ft_cutoff Hz) or
 ///   "zero" (quasi-static F_T = 0);
-/// - calibration_gain (N per raw unit) and calibration_offset (raw units), 4 each: the corner
-///   cells' f_k = gain_k (raw_k - offset_k).
+/// - calibration_gain (N per raw unit, each finite and > 0) and calibration_offset (raw units,
+///   finite), 4 each: the corner cells' f_k = gain_k (raw_k - offset_k).
 ///
 /// A refused configuration raises `zmp.ConfigError`, naming the keyword (a refused model
 /// `zmp.ModelError`).
 /// Pickling keeps the leg, the configuration and the F_T filter state: an unpickled
 /// controller ticks on exactly as the original.
-#[pyclass(module = "zmp")]
+///
+/// One controller may be used from several threads: each `step`, `run` or `reset` runs whole,
+/// one at a time, in the order the threads get the lock (the others wait with the GIL
+/// released).
+#[pyclass(module = "zmp", frozen)]
 pub struct MomentumController {
-    ctl: AnyController<f64>,
+    ctl: Shared<AnyController<f64>>,
+    /// The configuration in force (fixed at construction), a copy of the controller's.
+    cfg: ControllerConfig<f64>,
     leg: Py<Leg>,
 }
 
@@ -268,6 +282,23 @@ fn parse_config(chain: &AnyChain<f64>, kw: &Bound<'_, PyDict>) -> PyResult<Contr
         tangential_force,
     };
     let identity = Calibration::identity();
+    if let Some(gains) = kw.calibration_gain {
+        // A cell's gain converts its raw reading into newtons (f_k = gain_k (raw_k - offset_k)):
+        // zero would read every load as none, a negative one a push as a pull. zmp-core checks
+        // only finiteness.
+        if let Some((k, g)) = gains
+            .iter()
+            .enumerate()
+            .find(|(_, g)| !(g.is_finite() && **g > 0.0))
+        {
+            return Err(errors::err(
+                Kind::Config,
+                format!(
+                    "`calibration_gain[{k}]` is {g}: each cell's gain (N per raw unit) must be finite and > 0"
+                ),
+            ));
+        }
+    }
     let calibration = Calibration {
         gain: kw.calibration_gain.unwrap_or(identity.gain),
         offset: kw.calibration_offset.unwrap_or(identity.offset),
@@ -285,15 +316,20 @@ impl MomentumController {
         let chain = leg.get().chain;
         let cfg = parse_config(&chain, kw)?;
         let ctl = AnyController::new(chain, cfg).map_err(errors::config)?;
-        Ok(Self { ctl, leg })
+        Ok(Self {
+            cfg: *ctl.config(),
+            ctl: Shared::new(ctl),
+            leg,
+        })
+    }
+
+    /// The controller, locked for this call.
+    fn lock(&self, py: Python<'_>) -> PyResult<Guard<'_, AnyController<f64>>> {
+        self.ctl.lock(py, "this MomentumController")
     }
 
     fn n(&self) -> usize {
         self.leg.get().chain.n()
-    }
-
-    fn core_config(&self) -> ControllerConfig<f64> {
-        *self.ctl.config()
     }
 }
 
@@ -302,32 +338,37 @@ impl MomentumController {
     #[new]
     #[pyo3(signature = (leg, **config))]
     fn py_new(py: Python<'_>, leg: Py<Leg>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let empty = PyDict::new(py);
-        Self::build(leg, config.unwrap_or(&empty))
+        errors::guard(|| {
+            let empty = PyDict::new(py);
+            Self::build(leg, config.unwrap_or(&empty))
+        })
     }
 
     /// A controller for `leg` from a configuration dict as returned by `config`.
     #[staticmethod]
     fn from_config(leg: Py<Leg>, config: &Bound<'_, PyDict>) -> PyResult<Self> {
-        Self::build(leg, config)
+        errors::guard(|| Self::build(leg, config))
     }
 
     /// Unpickling: the controller of `from_config` with the F_T filter state restored
     /// (`previous`: P_x of the last tick, kg m/s, or None; `value`: the filtered F_T, N).
     #[staticmethod]
     fn _from_state(
+        py: Python<'_>,
         leg: Py<Leg>,
         config: &Bound<'_, PyDict>,
         previous: Option<f64>,
         value: f64,
     ) -> PyResult<Self> {
-        let mut this = Self::build(leg, config)?;
-        let state = zmp_core::FilterState {
-            previous_momentum: previous,
-            tangential_force: value,
-        };
-        this.ctl.set_filter_state(state);
-        Ok(this)
+        errors::guard(|| {
+            let this = Self::build(leg, config)?;
+            let state = zmp_core::FilterState {
+                previous_momentum: previous,
+                tangential_force: value,
+            };
+            this.lock(py)?.set_filter_state(state);
+            Ok(this)
+        })
     }
 
     /// The leg the controller uses.
@@ -339,29 +380,34 @@ impl MomentumController {
     /// The configuration in force as a dict (the keywords of the constructor), SI units.
     #[getter]
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let c = self.core_config();
-        let d = PyDict::new(py);
-        d.set_item("gain", c.gain)?;
-        d.set_item("phi1", c.phi1)?;
-        d.set_item("sole_margin", c.sole_margin)?;
-        d.set_item("torque_limit", c.torque_limit)?;
-        d.set_item("min_normal_force", c.min_normal_force)?;
-        d.set_item("dt", c.dt)?;
-        match c.tangential_force {
-            TangentialForce::Zero => d.set_item("tangential_force", "zero")?,
-            TangentialForce::MomentumDerivative { cutoff } => {
-                d.set_item("tangential_force", "momentum_derivative")?;
-                d.set_item("ft_cutoff", cutoff)?;
+        errors::guard(|| {
+            let c = self.cfg;
+            let d = PyDict::new(py);
+            d.set_item("gain", c.gain)?;
+            d.set_item("phi1", c.phi1)?;
+            d.set_item("sole_margin", c.sole_margin)?;
+            d.set_item("torque_limit", c.torque_limit)?;
+            d.set_item("min_normal_force", c.min_normal_force)?;
+            d.set_item("dt", c.dt)?;
+            match c.tangential_force {
+                TangentialForce::Zero => d.set_item("tangential_force", "zero")?,
+                TangentialForce::MomentumDerivative { cutoff } => {
+                    d.set_item("tangential_force", "momentum_derivative")?;
+                    d.set_item("ft_cutoff", cutoff)?;
+                }
             }
-        }
-        d.set_item("calibration_gain", c.calibration.gain.to_vec())?;
-        d.set_item("calibration_offset", c.calibration.offset.to_vec())?;
-        Ok(d)
+            d.set_item("calibration_gain", c.calibration.gain.to_vec())?;
+            d.set_item("calibration_offset", c.calibration.offset.to_vec())?;
+            Ok(d)
+        })
     }
 
     /// Forgets the F_T filter state, as after power-up.
-    fn reset(&mut self) {
-        self.ctl.reset();
+    fn reset(&self, py: Python<'_>) -> PyResult<()> {
+        errors::guard(|| {
+            self.lock(py)?.reset();
+            Ok(())
+        })
     }
 
     /// One control tick (paper eq. 14). q (rad) and qd (rad/s): the n encoder angles and
@@ -370,23 +416,26 @@ impl MomentumController {
     /// allowed and give the safe zero torque with `invalid_*` flags. Returns a `StepResult`.
     #[pyo3(signature = (q, qd, corner_forces, k_ref = 0.0))]
     fn step(
-        &mut self,
+        &self,
+        py: Python<'_>,
         q: &Bound<'_, PyAny>,
         qd: &Bound<'_, PyAny>,
         corner_forces: &Bound<'_, PyAny>,
         k_ref: f64,
     ) -> PyResult<StepResult> {
-        let n = self.n();
-        let q = rows(q, Width::Vector(n), "q")?;
-        let qd = rows(qd, Width::Vector(n), "qd")?;
-        let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
-        if broadcast(&[&q, &qd, &f])?.is_some() {
-            return Err(errors::input(
-                "step() takes one tick: q, qd of shape (n,) and corner_forces of shape (4,); use run() for a trajectory",
-            ));
-        }
-        let out = any_n!(&mut self.ctl, c => tick(c, &q, &qd, &f, k_ref, 0));
-        Ok(out.into())
+        errors::guard(|| {
+            let n = self.n();
+            let q = rows(q, Width::Vector(n), "q")?;
+            let qd = rows(qd, Width::Vector(n), "qd")?;
+            let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
+            if broadcast(&[&q, &qd, &f])?.is_some() {
+                return Err(errors::input(
+                    "step() takes one tick: q, qd of shape (n,) and corner_forces of shape (4,); use run() for a trajectory",
+                ));
+            }
+            let out = any_n!(&mut *self.lock(py)?, c => tick(c, &q, &qd, &f, k_ref, 0));
+            Ok(out.into())
+        })
     }
 
     /// Runs the controller tick by tick over a trajectory of sensor readings, in Rust (the
@@ -395,79 +444,86 @@ impl MomentumController {
     /// (T,) float arrays named as the `StepResult` fields, `status` as uint8.
     #[pyo3(signature = (q, qd, corner_forces, k_ref = None))]
     fn run<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         corner_forces: &Bound<'py, PyAny>,
         k_ref: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let n = self.n();
-        let q = rows(q, Width::Vector(n), "q")?;
-        let qd = rows(qd, Width::Vector(n), "qd")?;
-        let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
-        let k = match k_ref {
-            Some(k) if !k.is_none() => rows(k, Width::Scalar, "k_ref")?,
-            _ => Rows::single(&[0.0], "k_ref"),
-        };
-        let t = match broadcast(&[&q, &qd, &f, &k])? {
-            Some(t) if q.batch.is_some() && qd.batch.is_some() && f.batch.is_some() => t,
-            _ => {
-                return Err(errors::input(
-                    "run() takes trajectories: q, qd of shape (T, n), corner_forces of shape (T, 4); use step() for one tick",
-                ));
-            }
-        };
-        let mut ctl = self.ctl;
-        let mut work = move || {
+        errors::guard(|| {
+            let n = self.n();
+            let q = rows(q, Width::Vector(n), "q")?;
+            let qd = rows(qd, Width::Vector(n), "qd")?;
+            let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
+            let k = match k_ref {
+                Some(k) if !k.is_none() => rows(k, Width::Scalar, "k_ref")?,
+                _ => Rows::single(&[0.0], "k_ref"),
+            };
+            let t = match broadcast(&[&q, &qd, &f, &k])? {
+                Some(t) if q.batch.is_some() && qd.batch.is_some() && f.batch.is_some() => t,
+                _ => {
+                    return Err(errors::input(
+                        "run() takes trajectories: q, qd of shape (T, n), corner_forces of shape (T, 4); use step() for one tick",
+                    ));
+                }
+            };
+            // The run works on a copy, written back at the end: an interrupted run (Ctrl-C) leaves
+            // the controller as it was.
+            let mut guard = self.lock(py)?;
+            let mut ctl = *guard;
             let mut values = vec![0.0; t * FIELDS.len()];
             let mut status = vec![0u8; t];
-            for (i, (chunk, s)) in values
-                .chunks_exact_mut(FIELDS.len())
-                .zip(status.iter_mut())
-                .enumerate()
-            {
-                let o = any_n!(&mut ctl, c => tick(c, &q, &qd, &f, k.scalar(i), i));
-                chunk.copy_from_slice(&o.values());
-                *s = o.status.bits();
+            chunked(py, t, |range| {
+                let (a, b) = (range.start, range.end);
+                let rows = values.get_mut(a * FIELDS.len()..b * FIELDS.len());
+                let bits = status.get_mut(a..b);
+                let (Some(rows), Some(bits)) = (rows, bits) else {
+                    return;
+                };
+                for ((i, chunk), s) in range
+                    .zip(rows.chunks_exact_mut(FIELDS.len()))
+                    .zip(bits.iter_mut())
+                {
+                    let o = any_n!(&mut ctl, c => tick(c, &q, &qd, &f, k.scalar(i), i));
+                    chunk.copy_from_slice(&o.values());
+                    *s = o.status.bits();
+                }
+            })?;
+            *guard = ctl;
+            drop(guard);
+            let d = PyDict::new(py);
+            for (j, name) in FIELDS.iter().enumerate() {
+                let column: Vec<f64> = values.chunks_exact(FIELDS.len()).map(|r| r[j]).collect();
+                d.set_item(*name, output(py, Some(t), &[], column)?)?;
             }
-            (ctl, values, status)
-        };
-        let (ctl, values, status) = if t >= DETACH_THRESHOLD {
-            py.detach(work)
-        } else {
-            work()
-        };
-        self.ctl = ctl;
-        let d = PyDict::new(py);
-        for (j, name) in FIELDS.iter().enumerate() {
-            let column: Vec<f64> = values.chunks_exact(FIELDS.len()).map(|r| r[j]).collect();
-            d.set_item(*name, output(py, Some(t), &[], column)?)?;
-        }
-        d.set_item("status", numpy::PyArray1::from_vec(py, status))?;
-        Ok(d)
+            d.set_item("status", numpy::PyArray1::from_vec(py, status))?;
+            Ok(d)
+        })
     }
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
-        let this = slf.borrow();
-        let ctor = py.get_type::<Self>().getattr("_from_state")?;
-        let state = this.ctl.filter_state();
-        let args = PyTuple::new(
-            py,
-            [
-                this.leg.clone_ref(py).into_any().into_bound(py),
-                this.config(py)?.into_any(),
-                state.previous_momentum.into_pyobject(py)?.into_any(),
-                state.tangential_force.into_pyobject(py)?.into_any(),
-            ],
-        )?;
-        Ok((ctor, args))
+        errors::guard(|| {
+            let py = slf.py();
+            let this = slf.get();
+            let ctor = py.get_type::<Self>().getattr("_from_state")?;
+            let state = this.lock(py)?.filter_state();
+            let args = PyTuple::new(
+                py,
+                [
+                    this.leg.clone_ref(py).into_any().into_bound(py),
+                    this.config(py)?.into_any(),
+                    state.previous_momentum.into_pyobject(py)?.into_any(),
+                    state.tangential_force.into_pyobject(py)?.into_any(),
+                ],
+            )?;
+            Ok((ctor, args))
+        })
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        Ok(format!("MomentumController({})", self.config(py)?.repr()?))
+        errors::guard(|| Ok(format!("MomentumController({})", self.config(py)?.repr()?)))
     }
 }

@@ -1,11 +1,18 @@
 //! The exception hierarchy: `zmp.ZmpError` and its subclasses `ConfigError`, `ModelError`,
-//! `InputError` (each also a `ValueError`), `SimulationError` (also a `RuntimeError`) and
-//! `FileError` (also an `OSError`).
+//! `InputError` (each also a `ValueError`), `SimulationError`, `InternalError` (each also a
+//! `RuntimeError`) and `FileError` (also an `OSError`); [`guard`], which turns a Rust panic
+//! into `zmp.InternalError`, and [`integer`], which reads an integer argument without
+//! Python's `OverflowError`.
+
+use std::any::Any;
+use std::fmt::Display;
+use std::ops::RangeInclusive;
+use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyDict, PyTuple, PyType};
+use pyo3::types::{PyBool, PyDict, PyInt, PyTuple, PyType};
 
 /// Which exception to raise.
 #[derive(Clone, Copy, Debug)]
@@ -20,6 +27,8 @@ pub enum Kind {
     Simulation,
     /// A file could not be read or written (`zmp.FileError`, also an `OSError`).
     File,
+    /// A bug in zmp: a Rust panic caught at the boundary (`zmp.InternalError`).
+    Internal,
 }
 
 struct Types {
@@ -29,6 +38,7 @@ struct Types {
     input: Py<PyType>,
     simulation: Py<PyType>,
     file: Py<PyType>,
+    internal: Py<PyType>,
 }
 
 static TYPES: PyOnceLock<Types> = PyOnceLock::new();
@@ -80,6 +90,11 @@ fn types(py: Python<'_>) -> PyResult<&Types> {
                 "SimulationError",
                 "A simulation could not be built or run (the physics engine refused it).",
             )?,
+            internal: sub_of(
+                &py.get_type::<PyRuntimeError>(),
+                "InternalError",
+                "A bug in zmp: Rust code panicked (the message says where). Please report it.",
+            )?,
             file: sub_of(
                 &py.get_type::<PyOSError>(),
                 "FileError",
@@ -100,6 +115,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", t.input.clone_ref(py))?;
     m.add("SimulationError", t.simulation.clone_ref(py))?;
     m.add("FileError", t.file.clone_ref(py))?;
+    m.add("InternalError", t.internal.clone_ref(py))?;
     Ok(())
 }
 
@@ -114,11 +130,70 @@ pub fn err(kind: Kind, message: impl Into<String>) -> PyErr {
                 Kind::Input => &t.input,
                 Kind::Simulation => &t.simulation,
                 Kind::File => &t.file,
+                Kind::Internal => &t.internal,
             };
             PyErr::from_type(ty.bind(py).clone(), message)
         }
         Err(e) => e,
     })
+}
+
+/// Runs `f`, a Python-facing function's body: a Rust panic in it (with the interpreter held
+/// or released) becomes `zmp.InternalError` with the panic's message, never pyo3's
+/// `PanicException` (a `BaseException` no `except Exception` catches). What `f` mutated
+/// before panicking is the caller's to keep consistent (work on copies, write back at the end).
+pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| Err(panicked(payload.as_ref())))
+}
+
+/// `zmp.InternalError` for a caught panic's payload (a `&str` or a `String` for `panic!`).
+fn panicked(payload: &(dyn Any + Send)) -> PyErr {
+    let text = payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("(no message)");
+    err(
+        Kind::Internal,
+        format!("internal error, a bug in zmp (please report it): Rust panicked: {text}"),
+    )
+}
+
+/// Integer argument `name` in `range`, else a `kind` error naming it: a negative or too large
+/// count, seed or index (where pyo3's own conversion raises `OverflowError`), a bool, a float
+/// or anything else that is not an integer (Python's `__index__`).
+pub fn integer<T>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    kind: Kind,
+    range: RangeInclusive<T>,
+) -> PyResult<T>
+where
+    T: Copy + Display + Into<i128> + TryFrom<i128>,
+{
+    let (lo, hi) = (*range.start(), *range.end());
+    let wanted = format!("{name} must be an integer from {lo} to {hi}");
+    if obj.is_instance_of::<PyBool>() {
+        return Err(err(kind, format!("{wanted}, not a bool ({obj})")));
+    }
+    let value = match obj.extract::<i128>() {
+        Ok(v) => v,
+        Err(_) if obj.is_instance_of::<PyInt>() => {
+            return Err(err(kind, format!("{wanted}; got {obj}")));
+        }
+        Err(_) => {
+            let ty = obj
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default();
+            return Err(err(kind, format!("{wanted}; got a {ty} ({obj})")));
+        }
+    };
+    match T::try_from(value) {
+        Ok(v) if (lo.into()..=hi.into()).contains(&value) => Ok(v),
+        _ => Err(err(kind, format!("{wanted}; got {value}"))),
+    }
 }
 
 /// `zmp.InputError(message)`.

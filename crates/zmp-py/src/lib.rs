@@ -21,20 +21,22 @@ mod controller;
 mod errors;
 mod leg;
 mod rig;
+mod shared;
 mod signals;
 mod sim;
 
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
-/// Panics on purpose: lets the tests check that a Rust panic surfaces as a Python exception
-/// (`pyo3_runtime.PanicException`) instead of aborting the interpreter.
+/// Panics on purpose (with the interpreter released if `detached`): lets the tests check
+/// that a Rust panic surfaces as `zmp.InternalError` (see [`errors::guard`]), neither
+/// aborting the interpreter nor raising pyo3's `PanicException`.
 #[pyfunction]
-fn _panic_for_tests() {
+#[pyo3(signature = (detached = false))]
+fn _panic_for_tests(py: Python<'_>, detached: bool) -> PyResult<()> {
     #[allow(clippy::panic)]
-    {
-        panic!("deliberate panic for the test suite");
-    }
+    let boom = || -> PyResult<()> { panic!("deliberate panic for the test suite") };
+    errors::guard(|| if detached { py.detach(boom) } else { boom() })
 }
 
 /// The status bits of a controller tick, `(name, bit)` in bit order, from zmp-core.

@@ -6,8 +6,12 @@ use zmp_core::any::AnyRig;
 use zmp_core::any_n;
 
 use crate::arrays::{Width, output, rows};
-use crate::errors;
+use crate::errors::{self, Kind};
 use crate::leg::Leg;
+
+/// The most RK4 substeps one `advance` takes: about 0.1 s of a 6-link chain's dynamics, so
+/// that a call stays short (it is not interruptible) and an accidental huge count is refused.
+pub const MAX_SUBSTEPS: u32 = 100_000;
 
 /// The leg standing on a fixed, flat foot under joint torques held between ticks
 /// (zmp-core's `dynamics::FixedFootRig`: tau = M(q) qdd + b(q, qd), RK4 integration). Its
@@ -66,17 +70,19 @@ impl FixedFootRig {
         qd: Option<&Bound<'_, PyAny>>,
         tau: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let chain = leg.get().chain;
-        let rig = AnyRig::at_rest(chain, &vec![0.0; chain.n()]);
-        let mut this = Self { rig, leg };
-        this.set(q, 0, "q")?;
-        if let Some(qd) = qd.filter(|v| !v.is_none()) {
-            this.set(qd, 1, "qd")?;
-        }
-        if let Some(tau) = tau.filter(|v| !v.is_none()) {
-            this.set(tau, 2, "tau")?;
-        }
-        Ok(this)
+        errors::guard(|| {
+            let chain = leg.get().chain;
+            let rig = AnyRig::at_rest(chain, &vec![0.0; chain.n()]);
+            let mut this = Self { rig, leg };
+            this.set(q, 0, "q")?;
+            if let Some(qd) = qd.filter(|v| !v.is_none()) {
+                this.set(qd, 1, "qd")?;
+            }
+            if let Some(tau) = tau.filter(|v| !v.is_none()) {
+                this.set(tau, 2, "tau")?;
+            }
+            Ok(this)
+        })
     }
 
     /// The leg.
@@ -88,93 +94,112 @@ impl FixedFootRig {
     /// Joint angles, rad, (n,).
     #[getter]
     fn get_q(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        output(py, None, &[self.n()], vector(&self.rig, 0))
+        errors::guard(|| output(py, None, &[self.n()], vector(&self.rig, 0)))
     }
 
     #[setter]
     fn set_q(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.set(v, 0, "q")
+        errors::guard(|| self.set(v, 0, "q"))
     }
 
     /// Joint rates, rad/s, (n,).
     #[getter]
     fn get_qd(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        output(py, None, &[self.n()], vector(&self.rig, 1))
+        errors::guard(|| output(py, None, &[self.n()], vector(&self.rig, 1)))
     }
 
     #[setter]
     fn set_qd(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.set(v, 1, "qd")
+        errors::guard(|| self.set(v, 1, "qd"))
     }
 
     /// Joint torques applied now, N m, (n,).
     #[getter]
     fn get_tau(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        output(py, None, &[self.n()], vector(&self.rig, 2))
+        errors::guard(|| output(py, None, &[self.n()], vector(&self.rig, 2)))
     }
 
     /// What ideal sensors read under the torques applied now: a dict with `q` (rad), `qd`
     /// (rad/s), `qdd` (rad/s²) of shape (n,), `tangential` F_T and `normal` F_N (N), `zmp`
     /// (m, eqs. 3–4; NaN if the foot would lift off) and `corner_forces` (N, (4,)).
     fn read<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let n = self.n();
-        let reading = any_n!(&self.rig, r => r.read().map(|s| (
-            s.joints.q.to_vec(), s.joints.qd.to_vec(), s.joints.qdd.to_vec(),
-            s.reaction, s.zmp, s.corner_forces,
-        )));
-        let (q, qd, qdd, reaction, zmp, forces) = reading
-            .ok_or_else(|| errors::model("the mass matrix is singular: degenerate model"))?;
-        let d = PyDict::new(py);
-        d.set_item("q", output(py, None, &[n], q)?)?;
-        d.set_item("qd", output(py, None, &[n], qd)?)?;
-        d.set_item("qdd", output(py, None, &[n], qdd)?)?;
-        d.set_item("tangential", reaction.tangential)?;
-        d.set_item("normal", reaction.normal)?;
-        d.set_item("zmp", zmp.unwrap_or(f64::NAN))?;
-        d.set_item("corner_forces", output(py, None, &[4], forces.to_vec())?)?;
-        Ok(d)
+        errors::guard(|| {
+            let n = self.n();
+            let reading = any_n!(&self.rig, r => r.read().map(|s| (
+                s.joints.q.to_vec(), s.joints.qd.to_vec(), s.joints.qdd.to_vec(),
+                s.reaction, s.zmp, s.corner_forces,
+            )));
+            let (q, qd, qdd, reaction, zmp, forces) = reading
+                .ok_or_else(|| errors::model("the mass matrix is singular: degenerate model"))?;
+            let d = PyDict::new(py);
+            d.set_item("q", output(py, None, &[n], q)?)?;
+            d.set_item("qd", output(py, None, &[n], qd)?)?;
+            d.set_item("qdd", output(py, None, &[n], qdd)?)?;
+            d.set_item("tangential", reaction.tangential)?;
+            d.set_item("normal", reaction.normal)?;
+            d.set_item("zmp", zmp.unwrap_or(f64::NAN))?;
+            d.set_item("corner_forces", output(py, None, &[4], forces.to_vec())?)?;
+            Ok(d)
+        })
     }
 
     /// Applies joint torques tau (N m, (n,)) held for dt (s), integrated in `substeps` RK4
-    /// steps. Raises `zmp.ModelError` (state unchanged) if the model is degenerate.
-    #[pyo3(signature = (tau, dt, substeps = 1))]
-    fn advance(&mut self, tau: &Bound<'_, PyAny>, dt: f64, substeps: usize) -> PyResult<()> {
-        let t = rows(tau, Width::Vector(self.n()), "tau")?.require_finite()?;
-        if t.batch.is_some() {
-            return Err(errors::input(format!(
-                "tau must have shape ({},)",
-                self.n()
-            )));
-        }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(errors::input(format!(
-                "dt must be finite and > 0, not {dt}"
-            )));
-        }
-        let ok = any_n!(&mut self.rig, r => r.advance(t.arr(0), dt, substeps));
-        if ok {
-            Ok(())
-        } else {
-            Err(errors::model(
-                "the mass matrix became singular: degenerate model",
-            ))
-        }
+    /// steps (an integer from 1 to [`MAX_SUBSTEPS`], default 1; anything else is
+    /// `zmp.InputError`). Raises `zmp.ModelError` (state unchanged) if the model is degenerate.
+    #[pyo3(signature = (tau, dt, substeps = None))]
+    fn advance(
+        &mut self,
+        tau: &Bound<'_, PyAny>,
+        dt: f64,
+        substeps: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        errors::guard(|| {
+            let substeps = match substeps {
+                Some(s) if !s.is_none() => {
+                    errors::integer(s, "substeps", Kind::Input, 1..=MAX_SUBSTEPS)?
+                }
+                _ => 1,
+            };
+            let substeps = usize::try_from(substeps).unwrap_or(usize::MAX);
+            let t = rows(tau, Width::Vector(self.n()), "tau")?.require_finite()?;
+            if t.batch.is_some() {
+                return Err(errors::input(format!(
+                    "tau must have shape ({},)",
+                    self.n()
+                )));
+            }
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(errors::input(format!(
+                    "dt must be finite and > 0, not {dt}"
+                )));
+            }
+            let ok = any_n!(&mut self.rig, r => r.advance(t.arr(0), dt, substeps));
+            if ok {
+                Ok(())
+            } else {
+                Err(errors::model(
+                    "the mass matrix became singular: degenerate model",
+                ))
+            }
+        })
     }
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
-        let this = slf.borrow();
-        let args = PyTuple::new(
-            py,
-            [
-                this.leg.clone_ref(py).into_any().into_bound(py),
-                this.get_q(py)?.into_bound(py),
-                this.get_qd(py)?.into_bound(py),
-                this.get_tau(py)?.into_bound(py),
-            ],
-        )?;
-        Ok((py.get_type::<Self>().into_any(), args))
+        errors::guard(|| {
+            let py = slf.py();
+            let this = slf.borrow();
+            let args = PyTuple::new(
+                py,
+                [
+                    this.leg.clone_ref(py).into_any().into_bound(py),
+                    this.get_q(py)?.into_bound(py),
+                    this.get_qd(py)?.into_bound(py),
+                    this.get_tau(py)?.into_bound(py),
+                ],
+            )?;
+            Ok((py.get_type::<Self>().into_any(), args))
+        })
     }
 }

@@ -12,23 +12,25 @@ use zmp_sim::signals::{Kind, columns};
 /// message), `unit`, `description` and `kind` (`float`, `integer` or `boolean`).
 #[pyfunction]
 pub fn signals(py: Python<'_>, joint_names: Vec<String>) -> PyResult<Bound<'_, PyList>> {
-    let list = PyList::empty(py);
-    for c in columns(&joint_names) {
-        let d = PyDict::new(py);
-        d.set_item("path", &c.path)?;
-        d.set_item("topic", c.topic)?;
-        d.set_item("field", &c.field)?;
-        d.set_item("unit", c.unit)?;
-        d.set_item("description", &c.description)?;
-        d.set_item(
-            "kind",
-            match c.kind {
-                Kind::Float => "float",
-                Kind::Integer => "integer",
-                Kind::Boolean => "boolean",
-            },
-        )?;
-        list.append(d)?;
-    }
-    Ok(list)
+    crate::errors::guard(|| {
+        let list = PyList::empty(py);
+        for c in columns(&joint_names) {
+            let d = PyDict::new(py);
+            d.set_item("path", &c.path)?;
+            d.set_item("topic", c.topic)?;
+            d.set_item("field", &c.field)?;
+            d.set_item("unit", c.unit)?;
+            d.set_item("description", &c.description)?;
+            d.set_item(
+                "kind",
+                match c.kind {
+                    Kind::Float => "float",
+                    Kind::Integer => "integer",
+                    Kind::Boolean => "boolean",
+                },
+            )?;
+            list.append(d)?;
+        }
+        Ok(list)
+    })
 }

@@ -172,13 +172,70 @@ def test_rig_errors():
         rig.advance([0.0, 0.0], -1.0)
 
 
-def test_panic_does_not_abort():
+@pytest.mark.parametrize("detached", [False, True])
+def test_panic_is_a_zmp_error(detached):
+    """A Rust panic (with the GIL held or released) is zmp.InternalError, a ZmpError and a
+    RuntimeError, never pyo3's PanicException (a BaseException), and the interpreter lives on."""
     code = (
         "import zmp, zmp._zmp as z\n"
-        "try:\n    z._panic_for_tests()\n"
-        "except BaseException as e:\n    print('caught', type(e).__name__)\n"
+        "try:\n"
+        f"    z._panic_for_tests(detached={detached})\n"
+        "except zmp.ZmpError as e:\n"
+        "    print('caught', type(e).__name__, isinstance(e, RuntimeError), e)\n"
         "print('alive', zmp.Leg.desktop().total_mass > 0)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert "caught PanicException" in out.stdout and "alive True" in out.stdout
+    assert "caught InternalError True" in out.stdout, out
+    assert "deliberate panic for the test suite" in out.stdout
+    assert "alive True" in out.stdout
+    assert issubclass(zmp.InternalError, zmp.ZmpError)
+
+
+@pytest.mark.parametrize(
+    "substeps, words",
+    [
+        (0, "from 1 to"),
+        (-1, "got -1"),
+        (2**64, "got 18446744073709551616"),
+        (10**400, "from 1 to"),
+        (10**9, "got 1000000000"),
+        (1.5, "float"),
+        (True, "bool"),
+        ("3", "str"),
+    ],
+)
+def test_rig_substeps_out_of_range(substeps, words):
+    rig = zmp.FixedFootRig(zmp.Leg.desktop(), [0.1, 0.2])
+    before = rig.q.copy()
+    with pytest.raises(zmp.InputError, match="substeps") as e:
+        rig.advance([0.0, 0.0], 0.001, substeps)
+    assert words in str(e.value)
+    np.testing.assert_array_equal(rig.q, before)
+    rig.advance([0.0, 0.0], 0.001, np.int64(3))  # numpy integers are integers
+    rig.advance([0.0, 0.0], 0.001)
+
+
+@pytest.mark.parametrize("status", [-1, 256, 2**70, 1.0])
+def test_step_result_status_out_of_range(status):
+    with pytest.raises(zmp.InputError, match="status"):
+        zmp.StepResult(*([0.0] * 10), status)
+
+
+@pytest.mark.parametrize(
+    "gains, index",
+    [([0.0] * 4, 0), ([1.0, -1.0, 1.0, 1.0], 1), ([1.0, 1.0, math.nan, 1.0], 2), ([1.0, 1.0, 1.0, math.inf], 3)],
+)
+def test_calibration_gain_must_be_positive(gains, index):
+    with pytest.raises(zmp.ConfigError, match=rf"calibration_gain\[{index}\].*> 0"):
+        zmp.MomentumController(zmp.Leg.desktop(), calibration_gain=gains)
+    zmp.MomentumController(zmp.Leg.desktop(), calibration_gain=[0.5, 1.0, 2.0, 1e3])
+
+
+def test_corner_forces_for_refuses_a_negative_normal_force():
+    leg = zmp.Leg.desktop()
+    with pytest.raises(zmp.InputError, match=r"normal is -1\b.*>= 0"):
+        leg.corner_forces_for(-1.0, 0.0, 0.0)
+    with pytest.raises(zmp.InputError, match=r"normal\[2\] is -0.5"):
+        leg.corner_forces_for(np.array([1.0, 2.0, -0.5]), 0.0, 0.0)
+    np.testing.assert_array_equal(leg.corner_forces_for(0.0, 0.01, 0.0), np.zeros(4))

@@ -23,7 +23,8 @@ z = -h. SI units throughout.
 - ``signals``: the signal table: the name, unit and description of every sample column.
 - ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
   ``ModelError``, ``InputError`` (each also a ``ValueError``), ``SimulationError`` (also a
-  ``RuntimeError``) and ``FileError`` (also an ``OSError``).
+  ``RuntimeError``), ``FileError`` (also an ``OSError``) and ``InternalError`` (also a
+  ``RuntimeError``: a bug in zmp, a Rust panic; no ``PanicException`` reaches Python).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ from ._zmp import (
     FileError,
     FixedFootRig,
     InputError,
+    InternalError,
     Leg,
     ModelError,
     MomentumController,
@@ -69,6 +71,7 @@ __all__ = [
     "FileError",
     "FixedFootRig",
     "InputError",
+    "InternalError",
     "Leg",
     "ModelError",
     "MomentumController",

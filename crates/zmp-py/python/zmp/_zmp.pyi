@@ -34,13 +34,19 @@ class SimulationError(ZmpError, RuntimeError):
 class FileError(ZmpError, OSError):
     """A file (a scenario, a model, a log) could not be read or written."""
 
+class InternalError(ZmpError, RuntimeError):
+    """A bug in zmp: Rust code panicked (the message says where). Please report it."""
+
 class Leg:
     """A planar leg: the foot (link 0) and 1 to 6 links on revolute joints about +y
     (joint 0 = ankle); origin at the ankle, sole at z = -h. ``Leg(foot, links, gravity)``
     from explicit parameters (kg, m, kg m², m/s²) or ``Leg.desktop()`` (paper Fig. 8).
 
     Physics methods take one state ((n,) arrays; a float for n = 1) or a trajectory
-    ((T, n) arrays) and return a float / (k,) array or a (T,) / (T, k) array."""
+    ((T, n) arrays) and return a float / (k,) array or a (T,) / (T, k) array. Arrays are read
+    row by row in any layout (C or Fortran order, strided, reversed, either byte order);
+    they must hold real numbers (float or int: a bool, complex, object or text array is
+    InputError). Long batches release the GIL and stop on Ctrl-C (KeyboardInterrupt)."""
 
     def __init__(
         self, foot: Dict[str, Any], links: List[Dict[str, Any]], gravity: Optional[float] = None
@@ -111,7 +117,7 @@ class Leg:
     def corner_forces_for(
         self, normal: ArrayLike, x: ArrayLike, y: ArrayLike
     ) -> npt.NDArray[np.float64]:
-        """Corner forces (N) for a normal force (N) at (x, y) (m): (4,) or (T, 4)."""
+        """Corner forces (N) for a normal force (N, >= 0) at (x, y) (m): (4,) or (T, 4)."""
     def ankle_torque(
         self, zmp: ArrayLike, tangential: ArrayLike, normal: ArrayLike
     ) -> FloatOrArray:
@@ -163,7 +169,9 @@ class StepResult:
 
 class MomentumController:
     """The momentum controller (Section 4, eq. 14 with gain k; eq. 15 closed loop).
-    Keywords left out take zmp-core's defaults for the leg."""
+    Keywords left out take zmp-core's defaults for the leg; ``calibration_gain`` (N per raw
+    unit) must be finite and > 0. Usable from several threads: each call runs whole, one at
+    a time."""
 
     def __init__(
         self,
@@ -223,7 +231,8 @@ class FixedFootRig:
     def read(self) -> Dict[str, Any]:
         """Ideal sensor readings: q, qd, qdd, tangential, normal (N), zmp (m), corner_forces."""
     def advance(self, tau: ArrayLike, dt: float, substeps: int = 1) -> None:
-        """Apply tau (N m) for dt (s) in ``substeps`` RK4 steps."""
+        """Apply tau (N m) for dt (s) in ``substeps`` RK4 steps (an integer, 1 to 100000;
+        else InputError)."""
 
 
 def run_scenario(

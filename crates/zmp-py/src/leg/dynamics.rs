@@ -8,6 +8,7 @@ use zmp_core::{
 
 use super::{Leg, joints};
 use crate::arrays::{broadcast, compute, output};
+use crate::errors;
 
 #[pymethods]
 impl Leg {
@@ -20,17 +21,19 @@ impl Leg {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Py<PyAny>> {
-        let (q, qd, qdd) = (
-            self.q(q)?,
-            self.opt(Some(qd), "qd")?,
-            self.opt(Some(qdd), "qdd")?,
-        );
-        let t = broadcast(&[&q, &qd, &qdd])?;
-        let n = self.chain.n();
-        let data = any_n!(&self.chain, c => compute(py, t, n, |i, o| {
-            o.copy_from_slice(&inverse_dynamics(c, &joints(&q, &qd, &qdd, i)));
-        }));
-        output(py, t, &[n], data)
+        errors::guard(|| {
+            let (q, qd, qdd) = (
+                self.q(q)?,
+                self.opt(Some(qd), "qd")?,
+                self.opt(Some(qdd), "qdd")?,
+            );
+            let t = broadcast(&[&q, &qd, &qdd])?;
+            let n = self.chain.n();
+            let data = any_n!(&self.chain, c => compute(py, t, n, |i, o| {
+                o.copy_from_slice(&inverse_dynamics(c, &joints(&q, &qd, &qdd, i)));
+            }))?;
+            output(py, t, &[n], data)
+        })
     }
 
     /// Forward dynamics on a fixed foot: joint accelerations (rad/s²) under joint torques
@@ -42,17 +45,19 @@ impl Leg {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Py<PyAny>> {
-        let (q, qd, tau) = (
-            self.q(q)?,
-            self.opt(Some(qd), "qd")?,
-            self.opt(Some(tau), "tau")?,
-        );
-        let t = broadcast(&[&q, &qd, &tau])?;
-        let n = self.chain.n();
-        let data = any_n!(&self.chain, c => compute(py, t, n, |i, o| {
-            let r = forward_dynamics(c, &q.arr(i), &qd.arr(i), &tau.arr(i));
-            o.copy_from_slice(&r.unwrap_or_else(|| core::array::from_fn(|_| f64::NAN)));
-        }));
-        output(py, t, &[n], data)
+        errors::guard(|| {
+            let (q, qd, tau) = (
+                self.q(q)?,
+                self.opt(Some(qd), "qd")?,
+                self.opt(Some(tau), "tau")?,
+            );
+            let t = broadcast(&[&q, &qd, &tau])?;
+            let n = self.chain.n();
+            let data = any_n!(&self.chain, c => compute(py, t, n, |i, o| {
+                let r = forward_dynamics(c, &q.arr(i), &qd.arr(i), &tau.arr(i));
+                o.copy_from_slice(&r.unwrap_or_else(|| core::array::from_fn(|_| f64::NAN)));
+            }))?;
+            output(py, t, &[n], data)
+        })
     }
 }

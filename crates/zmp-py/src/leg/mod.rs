@@ -211,9 +211,11 @@ impl Leg {
         links: &Bound<'_, PyAny>,
         gravity: Option<f64>,
     ) -> PyResult<Self> {
-        let foot = errors::from_python(foot, Kind::Model, "foot")?;
-        let links = errors::from_python(links, Kind::Model, "links")?;
-        Self::from_parts(gravity, foot, links)
+        errors::guard(|| {
+            let foot = errors::from_python(foot, Kind::Model, "foot")?;
+            let links = errors::from_python(links, Kind::Model, "links")?;
+            Self::from_parts(gravity, foot, links)
+        })
     }
 
     /// The reference desktop leg (paper Fig. 8, `models/leg.urdf`): a 0.25 kg foot with a
@@ -233,32 +235,41 @@ impl Leg {
     #[staticmethod]
     #[pyo3(signature = (path, gravity = None))]
     fn from_urdf(path: std::path::PathBuf, gravity: Option<f64>) -> PyResult<Self> {
-        let model = zmp_sim::RobotModel::load(&path).map_err(|e| errors::model(e.to_string()))?;
-        let chain = model
-            .any_chain(gravity.unwrap_or(DESKTOP_LEG.gravity))
-            .map_err(|e| errors::model(format!("{}: {e}", path.display())))?;
-        Ok(Self { chain })
+        errors::guard(|| {
+            let model =
+                zmp_sim::RobotModel::load(&path).map_err(|e| errors::model(e.to_string()))?;
+            let chain = model
+                .any_chain(gravity.unwrap_or(DESKTOP_LEG.gravity))
+                .map_err(|e| errors::model(format!("{}: {e}", path.display())))?;
+            Ok(Self { chain })
+        })
     }
 
     /// A leg from the dict of `to_dict()`.
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let d: LegDict = errors::from_python(d, Kind::Model, "")?;
-        Self::from_parts(d.gravity, d.foot, d.links)
+        errors::guard(|| {
+            let d: LegDict = errors::from_python(d, Kind::Model, "")?;
+            Self::from_parts(d.gravity, d.foot, d.links)
+        })
     }
 
     /// The parameters as a dict (`Leg.from_dict` inverts it): SI units.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        pythonize::pythonize(py, &self.dict()).map_err(|e| errors::model(e.to_string()))
+        errors::guard(|| {
+            pythonize::pythonize(py, &self.dict()).map_err(|e| errors::model(e.to_string()))
+        })
     }
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
-        let ctor = py.get_type::<Self>().getattr("from_dict")?;
-        let args = PyTuple::new(py, [slf.get().to_dict(py)?])?;
-        Ok((ctor, args))
+        errors::guard(|| {
+            let py = slf.py();
+            let ctor = py.get_type::<Self>().getattr("from_dict")?;
+            let args = PyTuple::new(py, [slf.get().to_dict(py)?])?;
+            Ok((ctor, args))
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -304,8 +315,10 @@ impl Leg {
     /// The four corner sensor positions, (4, 2) array of (x, y), m.
     #[getter]
     fn corners(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let c = self.chain.foot().corners;
-        let data = c.iter().flat_map(|v| [v.x, v.y]).collect();
-        output(py, None, &[4, 2], data)
+        errors::guard(|| {
+            let c = self.chain.foot().corners;
+            let data = c.iter().flat_map(|v| [v.x, v.y]).collect();
+            output(py, None, &[4, 2], data)
+        })
     }
 }

@@ -28,13 +28,15 @@ impl Leg {
         qd: Option<&Bound<'py, PyAny>>,
         qdd: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Py<PyAny>> {
-        let (q, qd, qdd) = (self.q(q)?, self.opt(qd, "qd")?, self.opt(qdd, "qdd")?);
-        let t = broadcast(&[&q, &qd, &qdd])?;
-        let data = any_n!(&self.chain, c => compute(py, t, 2, |i, o| {
-            let r = ground_reaction(c, &forward_kinematics(c, &joints(&q, &qd, &qdd, i)));
-            o.copy_from_slice(&[r.tangential, r.normal]);
-        }));
-        output(py, t, &[2], data)
+        errors::guard(|| {
+            let (q, qd, qdd) = (self.q(q)?, self.opt(qd, "qd")?, self.opt(qdd, "qdd")?);
+            let t = broadcast(&[&q, &qd, &qdd])?;
+            let data = any_n!(&self.chain, c => compute(py, t, 2, |i, o| {
+                let r = ground_reaction(c, &forward_kinematics(c, &joints(&q, &qd, &qdd, i)));
+                o.copy_from_slice(&[r.tangential, r.normal]);
+            }))?;
+            output(py, t, &[2], data)
+        })
     }
 
     /// ZMP from body motion, paper eqs. 3–4, m along x (on the ground, relative to the
@@ -49,13 +51,15 @@ impl Leg {
         qd: Option<&Bound<'py, PyAny>>,
         qdd: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Py<PyAny>> {
-        let (q, qd, qdd) = (self.q(q)?, self.opt(qd, "qd")?, self.opt(qdd, "qdd")?);
-        let t = broadcast(&[&q, &qd, &qdd])?;
-        let data = any_n!(&self.chain, c => compute(py, t, 1, |i, o| {
-            let s = forward_kinematics(c, &joints(&q, &qd, &qdd, i));
-            o[0] = zmp_from_motion(c, &s).unwrap_or(f64::NAN);
-        }));
-        output(py, t, &[], data)
+        errors::guard(|| {
+            let (q, qd, qdd) = (self.q(q)?, self.opt(qd, "qd")?, self.opt(qdd, "qdd")?);
+            let t = broadcast(&[&q, &qd, &qdd])?;
+            let data = any_n!(&self.chain, c => compute(py, t, 1, |i, o| {
+                let s = forward_kinematics(c, &joints(&q, &qd, &qdd, i));
+                o[0] = zmp_from_motion(c, &s).unwrap_or(f64::NAN);
+            }))?;
+            output(py, t, &[], data)
+        })
     }
 
     /// Centre of pressure from the four corner force sensors (paper Section 3):
@@ -70,27 +74,30 @@ impl Leg {
         corner_forces: &Bound<'py, PyAny>,
         min_normal_force: Option<f64>,
     ) -> PyResult<Py<PyAny>> {
-        let f = rows(corner_forces, Width::Vector(4), "corner_forces")?.require_finite()?;
-        let min = min_normal_force.unwrap_or_else(|| self.default_min_normal_force());
-        if !min.is_finite() {
-            return Err(errors::input("min_normal_force must be finite"));
-        }
-        let foot = self.chain.foot();
-        let t = broadcast(&[&f])?;
-        let data = compute(py, t, 3, |i, o| {
-            let v = match center_of_pressure(foot, &f.arr(i), min) {
-                CopReading::Loaded(c) => [c.x, c.y, c.normal_force],
-                CopReading::Unloaded { normal_force } => [f64::NAN, f64::NAN, normal_force],
-                CopReading::Invalid => [f64::NAN; 3],
-            };
-            o.copy_from_slice(&v);
-        });
-        output(py, t, &[3], data)
+        errors::guard(|| {
+            let f = rows(corner_forces, Width::Vector(4), "corner_forces")?.require_finite()?;
+            let min = min_normal_force.unwrap_or_else(|| self.default_min_normal_force());
+            if !min.is_finite() {
+                return Err(errors::input("min_normal_force must be finite"));
+            }
+            let foot = self.chain.foot();
+            let t = broadcast(&[&f])?;
+            let data = compute(py, t, 3, |i, o| {
+                let v = match center_of_pressure(foot, &f.arr(i), min) {
+                    CopReading::Loaded(c) => [c.x, c.y, c.normal_force],
+                    CopReading::Unloaded { normal_force } => [f64::NAN, f64::NAN, normal_force],
+                    CopReading::Invalid => [f64::NAN; 3],
+                };
+                o.copy_from_slice(&v);
+            })?;
+            output(py, t, &[3], data)
+        })
     }
 
     /// The four corner forces (N) that a normal force `normal` (N) at (x, y) (m) puts on the
     /// corner sensors, by bilinear interpolation (the inverse of `center_of_pressure`, for
-    /// synthetic sensor data). Scalars or (T,) arrays; returns (4,) or (T, 4).
+    /// synthetic sensor data). Scalars or (T,) arrays, `normal` >= 0 (else `zmp.InputError`);
+    /// returns (4,) or (T, 4).
     fn corner_forces_for<'py>(
         &self,
         py: Python<'py>,
@@ -98,22 +105,31 @@ impl Leg {
         x: &Bound<'py, PyAny>,
         y: &Bound<'py, PyAny>,
     ) -> PyResult<Py<PyAny>> {
-        let (n, x, y) = (
-            Self::scalar(normal, "normal")?,
-            Self::scalar(x, "x")?,
-            Self::scalar(y, "y")?,
-        );
-        let foot = self.chain.foot();
-        let t = broadcast(&[&n, &x, &y])?;
-        let data = compute(py, t, 4, |i, o| {
-            o.copy_from_slice(&corner_forces_for(
-                foot,
-                n.scalar(i),
-                x.scalar(i),
-                y.scalar(i),
-            ));
-        });
-        output(py, t, &[4], data)
+        errors::guard(|| {
+            let (n, x, y) = (
+                Self::scalar(normal, "normal")?,
+                Self::scalar(x, "x")?,
+                Self::scalar(y, "y")?,
+            );
+            if let Some(k) = (0..n.batch.unwrap_or(1)).find(|&i| n.scalar(i) < 0.0) {
+                let at = n.batch.map(|_| format!("[{k}]")).unwrap_or_default();
+                return Err(errors::input(format!(
+                    "normal{at} is {}: the normal force (N) must be >= 0, the cells only push",
+                    n.scalar(k)
+                )));
+            }
+            let foot = self.chain.foot();
+            let t = broadcast(&[&n, &x, &y])?;
+            let data = compute(py, t, 4, |i, o| {
+                o.copy_from_slice(&corner_forces_for(
+                    foot,
+                    n.scalar(i),
+                    x.scalar(i),
+                    y.scalar(i),
+                ));
+            })?;
+            output(py, t, &[4], data)
+        })
     }
 
     /// Ankle joint torque on the shank (about +y, N m) that puts the ground reaction through
@@ -127,21 +143,23 @@ impl Leg {
         tangential: &Bound<'py, PyAny>,
         normal: &Bound<'py, PyAny>,
     ) -> PyResult<Py<PyAny>> {
-        let (p, ft, fnn) = (
-            Self::scalar(zmp, "zmp")?,
-            Self::scalar(tangential, "tangential")?,
-            Self::scalar(normal, "normal")?,
-        );
-        let (foot, g) = (self.chain.foot(), self.chain.gravity());
-        let t = broadcast(&[&p, &ft, &fnn])?;
-        let data = compute(py, t, 1, |i, o| {
-            let r = GroundReaction {
-                tangential: ft.scalar(i),
-                normal: fnn.scalar(i),
-            };
-            o[0] = ankle_torque_for_zmp(foot, g, r, p.scalar(i));
-        });
-        output(py, t, &[], data)
+        errors::guard(|| {
+            let (p, ft, fnn) = (
+                Self::scalar(zmp, "zmp")?,
+                Self::scalar(tangential, "tangential")?,
+                Self::scalar(normal, "normal")?,
+            );
+            let (foot, g) = (self.chain.foot(), self.chain.gravity());
+            let t = broadcast(&[&p, &ft, &fnn])?;
+            let data = compute(py, t, 1, |i, o| {
+                let r = GroundReaction {
+                    tangential: ft.scalar(i),
+                    normal: fnn.scalar(i),
+                };
+                o[0] = ankle_torque_for_zmp(foot, g, r, p.scalar(i));
+            })?;
+            output(py, t, &[], data)
+        })
     }
 
     /// Ankle joint torque (N m, about +y) that puts the reaction's line of action through
@@ -157,25 +175,27 @@ impl Leg {
         normal: &Bound<'py, PyAny>,
         phi1: Option<f64>,
     ) -> PyResult<Py<PyAny>> {
-        let (d, ft, fnn) = (
-            Self::scalar(delta_prime, "delta_prime")?,
-            Self::scalar(tangential, "tangential")?,
-            Self::scalar(normal, "normal")?,
-        );
-        let (foot, g) = (self.chain.foot(), self.chain.gravity());
-        let phi1 = phi1.unwrap_or(foot.ankle_height);
-        if !phi1.is_finite() {
-            return Err(errors::input("phi1 must be finite"));
-        }
-        let t = broadcast(&[&d, &ft, &fnn])?;
-        let data = compute(py, t, 1, |i, o| {
-            let r = GroundReaction {
-                tangential: ft.scalar(i),
-                normal: fnn.scalar(i),
-            };
-            o[0] = ankle_torque_for_point_p(foot, g, r, d.scalar(i), phi1);
-        });
-        output(py, t, &[], data)
+        errors::guard(|| {
+            let (d, ft, fnn) = (
+                Self::scalar(delta_prime, "delta_prime")?,
+                Self::scalar(tangential, "tangential")?,
+                Self::scalar(normal, "normal")?,
+            );
+            let (foot, g) = (self.chain.foot(), self.chain.gravity());
+            let phi1 = phi1.unwrap_or(foot.ankle_height);
+            if !phi1.is_finite() {
+                return Err(errors::input("phi1 must be finite"));
+            }
+            let t = broadcast(&[&d, &ft, &fnn])?;
+            let data = compute(py, t, 1, |i, o| {
+                let r = GroundReaction {
+                    tangential: ft.scalar(i),
+                    normal: fnn.scalar(i),
+                };
+                o[0] = ankle_torque_for_point_p(foot, g, r, d.scalar(i), phi1);
+            })?;
+            output(py, t, &[], data)
+        })
     }
 
     /// The ZMP (m) an ankle torque `tau` (N m) produces for a reaction (F_T, F_N) (N), paper
@@ -188,26 +208,28 @@ impl Leg {
         tangential: &Bound<'py, PyAny>,
         normal: &Bound<'py, PyAny>,
     ) -> PyResult<Py<PyAny>> {
-        let (tau, ft, fnn) = (
-            Self::scalar(tau, "tau")?,
-            Self::scalar(tangential, "tangential")?,
-            Self::scalar(normal, "normal")?,
-        );
-        if let Some(k) = (0..fnn.batch.unwrap_or(1)).find(|&i| fnn.scalar(i) <= 0.0) {
-            return Err(errors::input(format!(
-                "normal must be > 0 (sample {k} is {}): no ZMP without load",
-                fnn.scalar(k)
-            )));
-        }
-        let (foot, g) = (self.chain.foot(), self.chain.gravity());
-        let t = broadcast(&[&tau, &ft, &fnn])?;
-        let data = compute(py, t, 1, |i, o| {
-            let r = GroundReaction {
-                tangential: ft.scalar(i),
-                normal: fnn.scalar(i),
-            };
-            o[0] = zmp_for_ankle_torque(foot, g, r, tau.scalar(i));
-        });
-        output(py, t, &[], data)
+        errors::guard(|| {
+            let (tau, ft, fnn) = (
+                Self::scalar(tau, "tau")?,
+                Self::scalar(tangential, "tangential")?,
+                Self::scalar(normal, "normal")?,
+            );
+            if let Some(k) = (0..fnn.batch.unwrap_or(1)).find(|&i| fnn.scalar(i) <= 0.0) {
+                return Err(errors::input(format!(
+                    "normal must be > 0 (sample {k} is {}): no ZMP without load",
+                    fnn.scalar(k)
+                )));
+            }
+            let (foot, g) = (self.chain.foot(), self.chain.gravity());
+            let t = broadcast(&[&tau, &ft, &fnn])?;
+            let data = compute(py, t, 1, |i, o| {
+                let r = GroundReaction {
+                    tangential: ft.scalar(i),
+                    normal: fnn.scalar(i),
+                };
+                o[0] = zmp_for_ankle_torque(foot, g, r, tau.scalar(i));
+            })?;
+            output(py, t, &[], data)
+        })
     }
 }
