@@ -3,13 +3,12 @@
 //! interpreter released, and returns the signals as numpy arrays.
 
 use std::num::NonZeroU64;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyInt, PyList, PyString};
+use pyo3::types::{PyDict, PyList, PyString};
 use pythonize::pythonize;
 use zmp_scenario::runner::Every;
 use zmp_scenario::{Flow, Loaded, Observer, Options, Scenario, Tick, assets};
@@ -42,28 +41,6 @@ fn load(source: &Bound<'_, PyAny>) -> PyResult<Loaded> {
 
 fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
     pythonize(py, v).map_err(|e| errors::err(Kind::Input, e.to_string()))
-}
-
-/// The integer keyword `name` in `min..=u64::MAX`: anything else (negative, too large, not
-/// an integer) is a `zmp.ConfigError` naming it, not an `OverflowError` or `TypeError`.
-fn count(value: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<u64> {
-    let refused = || {
-        errors::err(
-            Kind::Config,
-            format!(
-                "`{name}` must be an integer in {min}..={} (got {})",
-                u64::MAX,
-                value.repr().map_or_else(|_| "?".into(), |r| r.to_string())
-            ),
-        )
-    };
-    if !value.is_instance_of::<PyInt>() {
-        return Err(refused());
-    }
-    match value.extract::<u64>() {
-        Ok(v) if v >= min => Ok(v),
-        _ => Err(refused()),
-    }
 }
 
 /// The observer of a run from Python: the selected columns of every `every`-th tick, and a
@@ -118,15 +95,6 @@ impl Observer for Collect {
     }
 }
 
-/// The message of a panic's payload.
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| (*s).to_owned())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "a panic without a message".into())
-}
-
 /// Runs a scenario to its end (or its fall) like `zmp run`, paper Sections 3–4 in the rapier
 /// simulation.
 ///
@@ -156,7 +124,7 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// (s or None) and `metadata`. Everything in it pickles. Raises `zmp.ConfigError` for a bad
 /// scenario or keyword, `zmp.ModelError` for a bad model, `zmp.InputError` for an unknown
 /// column; Ctrl-C stops the run within about 10 ms (the log, if any, is finished) and raises
-/// `KeyboardInterrupt`. A failure inside the simulator is a `zmp.SimulationError`, never a
+/// `KeyboardInterrupt`. A bug that panics inside zmp is a `zmp.InternalError`, never a
 /// `PanicException`.
 #[pyfunction]
 #[pyo3(signature = (scenario, seed = None, mcap = None, *, columns = None, every = None, max_steps = None))]
@@ -169,18 +137,7 @@ pub fn run_scenario<'py>(
     every: Option<&Bound<'py, PyAny>>,
     max_steps: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    catch_unwind(AssertUnwindSafe(|| {
-        run_scenario_inner(py, scenario, seed, mcap, columns, every, max_steps)
-    }))
-    .unwrap_or_else(|payload| {
-        Err(errors::err(
-            Kind::Simulation,
-            format!(
-                "internal error (a bug in zmp, please report it): {}",
-                panic_message(payload.as_ref())
-            ),
-        ))
-    })
+    errors::guard(|| run_scenario_inner(py, scenario, seed, mcap, columns, every, max_steps))
 }
 
 fn run_scenario_inner<'py>(
@@ -192,6 +149,9 @@ fn run_scenario_inner<'py>(
     every: Option<&Bound<'py, PyAny>>,
     max_steps: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let count = |v: &Bound<'py, PyAny>, name: &str, min: u64| {
+        errors::integer(v, &format!("`{name}`"), Kind::Config, min..=u64::MAX)
+    };
     let seed = seed.map(|s| count(s, "seed", 0)).transpose()?;
     let every = every.map_or(Ok(1), |e| count(e, "every", 1))?;
     let every = Every(NonZeroU64::new(every).unwrap_or(NonZeroU64::MIN));
