@@ -19,6 +19,7 @@ pub struct Cli {
 pub enum Command {
     /// Run a scenario (a TOML file, or a built-in name; default `momentum-zero`): writes an
     /// MCAP log and plots, prints a summary, checks the scenario's expectations.
+    #[command(after_long_help = RUN_FILES)]
     Run(RunArgs),
     /// Check a scenario (parse, ranges, model, joints) without running it.
     Validate {
@@ -27,17 +28,51 @@ pub enum Command {
     },
     /// List the built-in scenarios and models.
     List,
-    /// Draw the plots of an MCAP log written by `zmp run`.
+    /// Draw the plots of an MCAP log written by `zmp run` (a log cut short by a killed run
+    /// too: what it holds is plotted, with a warning).
     Plot {
         /// The log.
         log: PathBuf,
-        /// Output directory.
+        /// Output directory (refused if it exists and is not empty, unless --force).
         #[arg(short, long)]
         output: PathBuf,
+        /// Write into a non-empty directory, replacing the plot files of the same names.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Rewrite a log cut short (a run killed with SIGKILL leaves `<log>.partial`) as a
+    /// finished, indexed one, keeping every whole chunk; reports what it kept.
+    Recover {
+        /// The log cut short.
+        input: PathBuf,
+        /// The finished log to write (refused if it is the input, or exists unless --force).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Replace an existing output file.
+        #[arg(long)]
+        force: bool,
     },
     /// Run the cartesian product of parameter values in parallel, one summary row per run.
     Sweep(SweepArgs),
 }
+
+/// What `zmp run` does with files, at the end of `zmp run --help`.
+const RUN_FILES: &str = "\
+Files:
+  The log is written to <log>.partial beside the log and renamed onto it when the run ends,
+  so the log path only ever holds a finished log. Nothing is written over an input of the
+  run (the scenario file, the model file), nor over something that is not a regular file.
+  An existing log, its .partial, or a non-empty plot directory is refused unless --force.
+
+  If the run fails (an I/O error, a full disk), the partial file is removed and an earlier
+  log is untouched. If it is interrupted (Ctrl-C, SIGTERM, SIGHUP: exit code 1), its log is
+  finished and renamed onto the log path, unless an earlier log is there: an interrupted
+  run never replaces one, and its finished log stays at <log>.partial. A run killed with
+  SIGKILL leaves <log>.partial holding every closed chunk: `zmp recover <log>.partial -o
+  <log>` rewrites it as a finished log.
+
+  The default paths are out/<name>.mcap and out/<name>-plots, with <name> the scenario's
+  name made a safe file name (letters, digits, - and _; `../../x` gives `x`).";
 
 /// `zmp run`.
 #[derive(clap::Args)]
@@ -59,6 +94,10 @@ pub struct RunArgs {
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Replace an existing log (and its .partial) and write into a non-empty plot directory,
+    /// replacing the plot files of the same names (see "Files" below).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `zmp sweep`.
@@ -73,9 +112,13 @@ pub struct SweepArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    /// Write to this file instead of stdout.
+    /// Write to this file instead of stdout (through `<file>.partial`, renamed when complete;
+    /// refused over the scenario file, and over an existing file unless --force).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Replace an existing output file.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Output format of a sweep.

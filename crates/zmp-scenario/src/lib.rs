@@ -4,7 +4,9 @@
 //! names a robot model and configures zmp-sim's simulation; [`runner::run`] runs it tick by
 //! tick under an [`runner::Observer`], writes the MCAP log as it goes ([`log`]), and ends
 //! with a [`summary::Summary`] and the verdicts of the scenario's [`expect::Expectations`].
-//! [`sweep`] builds the combinations of a parameter sweep and their rows.
+//! [`sweep`] builds the combinations of a parameter sweep and their rows. [`output`] writes
+//! files without losing anything (never over an input, atomically renamed when complete);
+//! [`recover`] rewrites a log cut short as a finished one.
 //!
 //! The built-in scenarios and models ([`assets`]) are compiled in: an installed copy needs no
 //! file of the source tree. Every failure is one [`Error`] with a [`Kind`]; front ends map
@@ -15,12 +17,15 @@ pub mod assets;
 mod error;
 pub mod expect;
 pub mod log;
+pub mod output;
+pub mod recover;
 pub mod runner;
 pub mod scenario;
 pub mod summary;
 pub mod sweep;
 
 pub use error::{Error, Kind, Location, Result};
+pub use recover::{Recovered, recover};
 pub use runner::{Flow, Observer, Options, Outcome, Tick, run};
 pub use scenario::{Loaded, Scenario, load, parse};
 pub use zmp_sim::ResolvedModel;

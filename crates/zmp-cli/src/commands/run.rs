@@ -1,5 +1,11 @@
 //! `zmp run`: one scenario into an MCAP log, plots and a summary, with a progress bar and
-//! Ctrl-C stopping the run (the log is finished either way).
+//! Ctrl-C, SIGTERM or SIGHUP stopping the run (the log is finished either way; the `ctrlc`
+//! crate's `termination` feature installs the one handler for all three).
+//!
+//! Files (the rules are in [`zmp_scenario::output`] and `zmp run --help`): the log is written
+//! to `<log>.partial` and renamed onto the log path when the run ends; nothing is written
+//! over an input of the run; an existing log or a non-empty plot directory needs `--force`;
+//! an interrupted run never replaces an earlier log.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -8,6 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use zmp_scenario::log::Series;
+use zmp_scenario::output;
 use zmp_scenario::{Flow, Loaded, Observer, Options, Outcome, Tick, assets};
 
 use crate::cli::RunArgs;
@@ -42,15 +49,27 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         .unwrap_or_else(|| assets::DEFAULT_SCENARIO.to_owned());
     let loaded = zmp_scenario::load(&name)?;
     let stem = loaded.scenario.scenario.name.clone();
+    // The scenario's name is the user's text: made a safe file name before it is a path.
+    let file_stem = output::safe_file_name(&stem, "scenario");
     let mcap = args
         .output
-        .unwrap_or_else(|| PathBuf::from(format!("out/{stem}.mcap")));
-    if let Some(dir) = mcap.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
+        .unwrap_or_else(|| PathBuf::from(format!("out/{file_stem}.mcap")));
+    let mut inputs = super::inputs(&name, &loaded);
+    output::check(&mcap, &inputs, args.force)?;
+    let plot_dir = (!args.no_plots).then(|| {
+        args.plots
+            .unwrap_or_else(|| PathBuf::from(format!("out/{file_stem}-plots")))
+    });
+    if let Some(dir) = &plot_dir {
+        output::check_dir(dir, args.force)?;
     }
+    // After the check an earlier log is there only with --force.
+    let earlier = mcap.exists();
+    let partial = output::partial_path(&mcap);
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
-    // A second handler cannot be installed in one process; ignoring that is safe.
+    // SIGINT, SIGTERM and SIGHUP (the `termination` feature). A second handler cannot be
+    // installed in one process; ignoring that is safe.
     let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(0)
@@ -65,28 +84,53 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     let mut progress = Progress { bar, stop };
     let options = Options {
         seed: args.seed,
-        mcap: Some(&mcap),
+        mcap: Some(&partial),
     };
-    let outcome = zmp_scenario::run(&loaded, &options, &mut progress)?;
+    let outcome = zmp_scenario::run(&loaded, &options, &mut progress);
     progress.bar.finish_and_clear();
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(e) => {
+            // A failed run's log is not a log: the partial file goes, an earlier log stays.
+            output::discard(&partial);
+            return Err(e.into());
+        }
+    };
+    // An interrupted run never replaces an earlier log: its finished log stays beside it.
+    let kept_beside = outcome.interrupted && earlier;
+    let log = if kept_beside {
+        partial.clone()
+    } else {
+        output::commit(&partial, &mcap)?;
+        mcap.clone()
+    };
+    inputs.push(("log", log.clone()));
     let mut plot_files = Vec::new();
-    if !args.no_plots {
-        let dir = args
-            .plots
-            .unwrap_or_else(|| PathBuf::from(format!("out/{stem}-plots")));
+    if let Some(dir) = plot_dir {
         let series = Series::from_samples(
             &outcome.output.samples,
             &outcome.output.events,
             &outcome.joint_names,
             outcome.metadata.clone(),
         );
-        plot_files = plots::write_all(&series, &dir)?;
+        plot_files = output::write_dir(&dir, &inputs, args.force, |tmp| {
+            plots::write_all(&series, tmp)
+        })?;
     }
-    print_outcome(&loaded, &outcome, &mcap, &plot_files, args.json);
+    print_outcome(&loaded, &outcome, &log, &plot_files, args.json);
+    if kept_beside {
+        return Err(Failure::Runtime(format!(
+            "interrupted: {} holds the run up to the stop, finished and indexed (the earlier \
+             log {} is not replaced by an interrupted run)",
+            log.display(),
+            mcap.display()
+        )));
+    }
     if outcome.interrupted {
-        return Err(Failure::Runtime(
-            "interrupted: the log holds the run up to the stop".into(),
-        ));
+        return Err(Failure::Runtime(format!(
+            "interrupted: {} holds the run up to the stop, finished and indexed",
+            log.display()
+        )));
     }
     let failed = outcome.verdicts.iter().filter(|v| !v.ok).count();
     if failed > 0 {

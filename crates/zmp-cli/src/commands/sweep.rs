@@ -1,10 +1,12 @@
 //! `zmp sweep`: the combinations of `zmp_scenario::sweep::plan`, run in parallel with rayon,
 //! one row each.
 
+use std::io::Write;
+
 use rayon::prelude::*;
 use serde_json::{Map, Value};
 use zmp_scenario::sweep::{self, Setting};
-use zmp_scenario::{Options, runner::Unobserved};
+use zmp_scenario::{Options, output, runner::Unobserved};
 
 use crate::cli::{Format, SweepArgs};
 use crate::exit::Failure;
@@ -18,6 +20,11 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .map(|s| sweep::parse_setting(s))
         .collect::<Result<_, _>>()?;
     let combinations = sweep::plan(&base, &settings)?;
+    let inputs = super::inputs(&args.scenario, &base);
+    if let Some(p) = &args.output {
+        // Refused before anything runs.
+        output::check(p, &inputs, args.force)?;
+    }
     let rows: Vec<Result<Map<String, Value>, Failure>> = combinations
         .par_iter()
         .map(|c| {
@@ -52,7 +59,11 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         }
     };
     match &args.output {
-        Some(p) => std::fs::write(p, text)?,
+        // Through `<file>.partial`, renamed when complete; never over the scenario or model.
+        Some(p) => output::write_file(p, &inputs, args.force, |f| {
+            f.write_all(text.as_bytes())
+                .map_err(|e| zmp_scenario::Error::io(output::partial_path(p), e))
+        })?,
         None => print!("{text}"),
     }
     Ok(())

@@ -4,13 +4,22 @@
 //! flags, events, `foxglove.FrameTransforms` for the 3D panel, the URDF and scenario
 //! attached, a metadata record. Written tick by tick, so a run that ends early still leaves a
 //! finished, indexed file.
+//!
+//! **A killed run.** Messages go into zstd-compressed chunks of at most [`CHUNK_SIZE`]
+//! uncompressed bytes, each built in memory and written to the file in one piece when it
+//! closes ([`write_options`]: the writer does not seek back to patch a half-written chunk),
+//! with no buffer between the writer and the file. A process killed with SIGKILL therefore
+//! leaves a file whose every closed chunk is whole: the standard MCAP readers (and
+//! [`Series::read`], [`crate::recover`]) read the run up to the last closed chunk, and lose
+//! at most the open one (about [`CHUNK_SIZE`] of JSON, under a second of a leg run).
 
-use std::{collections::BTreeMap, fs::File, io::BufWriter, path::Path};
+use std::{collections::BTreeMap, fs::File, path::Path};
 
 use serde_json::{Map, Value, json};
 use zmp_core::Status;
 use zmp_sim::{Event, Sample, signals};
 
+pub mod read;
 mod series;
 pub use series::Series;
 
@@ -56,13 +65,39 @@ fn flag_schema(topic: &str, fields: &[&str]) -> String {
         .to_string()
 }
 
+/// The uncompressed size at which a chunk of messages is closed and written, bytes. This
+/// bounds what a SIGKILL loses and the writer's memory; larger chunks compress a little
+/// better.
+pub const CHUNK_SIZE: u64 = 256 * 1024;
+
+/// The writer's options: zstd chunks of [`CHUNK_SIZE`], each written whole when it closes
+/// (no seeking), so that every closed chunk survives a killed process.
+pub fn write_options() -> mcap::WriteOptions {
+    mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .chunk_size(Some(CHUNK_SIZE))
+        .disable_seeking(true)
+}
+
+/// An mcap error on `path`: an I/O error keeps the operating system's error (the mcap crate's
+/// own message for it names neither the file nor the cause).
+pub(crate) fn mcap_error(path: &Path, e: mcap::McapError) -> Error {
+    match e {
+        mcap::McapError::Io(source) => Error::io(path, source),
+        other => Error::Log {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
+    }
+}
+
 fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
 /// An open log.
 pub struct Log {
-    writer: mcap::Writer<BufWriter<File>>,
+    writer: mcap::Writer<File>,
     /// `(topic, channel)` of each topic of the signal table.
     channels: Vec<(&'static str, u16)>,
     /// The model's joint names, in chain order.
@@ -71,6 +106,10 @@ pub struct Log {
     events: u16,
     tf: u16,
     sequence: u32,
+    /// The first write's I/O failure (kind and text), which [`Self::finish`] reports again:
+    /// after it the mcap writer only says "attempted another write after a write method
+    /// failed", which names no cause.
+    failed: Option<(std::io::ErrorKind, String)>,
     /// The file, for errors.
     path: std::path::PathBuf,
     /// `(parent, child, joint origin)` of each joint, and the foot's link name.
@@ -87,12 +126,9 @@ impl Log {
         metadata: BTreeMap<String, String>,
     ) -> Result<Self> {
         let model = &resolved.model;
-        let err = |e: mcap::McapError| Error::Log {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        };
+        let err = |e: mcap::McapError| mcap_error(path, e);
         let file = File::create(path).map_err(|e| Error::io(path, e))?;
-        let mut w = mcap::Writer::new(BufWriter::new(file)).map_err(err)?;
+        let mut w = mcap::Writer::with_options(file, write_options()).map_err(err)?;
         let none = BTreeMap::new();
         let joint_names = model.joint_names();
         let mut channels = Vec::new();
@@ -192,6 +228,7 @@ impl Log {
             events,
             tf,
             sequence: 0,
+            failed: None,
             path: path.to_path_buf(),
             frames,
             foot,
@@ -199,10 +236,7 @@ impl Log {
     }
 
     fn err(&self, e: mcap::McapError) -> Error {
-        Error::Log {
-            path: self.path.clone(),
-            message: e.to_string(),
-        }
+        mcap_error(&self.path, e)
     }
 
     fn write(&mut self, channel: u16, time: f64, value: &Value) -> Result<()> {
@@ -213,9 +247,19 @@ impl Log {
             log_time: nanos(time),
             publish_time: nanos(time),
         };
-        self.writer
-            .write_to_known_channel(&header, value.to_string().as_bytes())
-            .map_err(|e| self.err(e))
+        let written = self
+            .writer
+            .write_to_known_channel(&header, value.to_string().as_bytes());
+        match written {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                if let mcap::McapError::Io(io) = &e {
+                    self.failed
+                        .get_or_insert_with(|| (io.kind(), io.to_string()));
+                }
+                Err(self.err(e))
+            }
+        }
     }
 
     /// Writes one tick: every numeric channel, the status and the frame transforms.
@@ -270,7 +314,11 @@ impl Log {
     }
 
     /// Finishes the file (summary, indexes).
+    /// After a failed write, the error is that write's (the file and the OS error).
     pub fn finish(mut self) -> Result<()> {
+        if let Some((kind, text)) = self.failed.take() {
+            return Err(Error::io(&self.path, std::io::Error::new(kind, text)));
+        }
         let done = self.writer.finish();
         done.map(drop).map_err(|e| self.err(e))
     }

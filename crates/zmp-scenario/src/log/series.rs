@@ -3,6 +3,7 @@
 
 use std::{collections::BTreeMap, path::Path};
 
+use mcap::records::Record;
 use serde_json::Value;
 use zmp_sim::{Event, Sample, signals};
 
@@ -22,6 +23,9 @@ pub struct Series {
     pub events: Vec<(f64, String)>,
     /// The metadata record `zmp`.
     pub metadata: BTreeMap<String, String>,
+    /// For a log read back that ends before its summary (a killed run), where and why it
+    /// ends; `None` for a finished log and for samples in memory.
+    pub truncated: Option<String>,
 }
 
 /// The flat column path of every leaf of a message on `topic`, by the signal table's rule:
@@ -89,58 +93,76 @@ impl Series {
             joint_names: joint_names.to_vec(),
             events,
             metadata,
+            truncated: None,
         }
     }
 
-    /// Reads a log written by [`super::Log`].
+    /// Reads a log written by [`super::Log`], straight from the file (memory: the columns
+    /// and one chunk). A log cut short (a killed run) gives the ticks of its whole chunks,
+    /// every column trimmed to the ticks all topics reached, and [`Self::truncated`] says
+    /// where it was cut; a file that is not a regular file or not MCAP is refused before it
+    /// is read (see [`super::read::open`]).
     pub fn read(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        let bad = |e: mcap::McapError| Error::Log {
-            path: path.to_path_buf(),
-            message: format!("not a readable MCAP file: {e}"),
-        };
         let topics = signals::topics();
+        let mut channels: BTreeMap<u16, String> = BTreeMap::new();
         let mut columns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         let mut time = Vec::new();
         let mut events = Vec::new();
         let mut joint_names: Vec<String> = Vec::new();
-        for message in mcap::MessageStream::new(&bytes).map_err(bad)? {
-            let m = message.map_err(bad)?;
-            let topic = m.channel.topic.as_str();
-            let Ok(value) = serde_json::from_slice::<Value>(&m.data) else {
-                continue;
-            };
-            if topic == EVENT_TOPIC {
-                let kind = value
-                    .get("kind")
-                    .and_then(Value::as_str)
-                    .unwrap_or_default()
-                    .to_owned();
-                events.push((m.log_time as f64 * 1e-9, kind));
-            } else if topics.contains(&topic) {
-                if Some(&topic) == topics.first() {
-                    time.push(m.log_time as f64 * 1e-9);
+        let mut metadata = BTreeMap::new();
+        let scan = super::read::scan(path, |record| {
+            match record {
+                Record::Channel(c) => {
+                    channels.insert(c.id, c.topic.clone());
                 }
-                if topic == "/joints" && joint_names.is_empty() {
-                    if let Value::Object(j) = &value {
-                        joint_names = j.keys().cloned().collect();
+                Record::Metadata(m) => metadata.extend(m.metadata.clone()),
+                Record::Message { header, data } => {
+                    let Some(topic) = channels.get(&header.channel_id).map(String::as_str) else {
+                        return Ok(());
+                    };
+                    let Ok(value) = serde_json::from_slice::<Value>(data) else {
+                        return Ok(());
+                    };
+                    let t = header.log_time as f64 * 1e-9;
+                    if topic == EVENT_TOPIC {
+                        let kind = value
+                            .get("kind")
+                            .and_then(Value::as_str)
+                            .unwrap_or_default();
+                        events.push((t, kind.to_owned()));
+                    } else if topics.contains(&topic) {
+                        if Some(&topic) == topics.first() {
+                            time.push(t);
+                        }
+                        if topic == "/joints" && joint_names.is_empty() {
+                            if let Value::Object(j) = &value {
+                                joint_names = j.keys().cloned().collect();
+                            }
+                        }
+                        let mut leaves = Vec::new();
+                        flatten(topic.trim_start_matches('/'), &value, &mut leaves);
+                        for (k, v) in leaves {
+                            columns.entry(k).or_default().push(v);
+                        }
                     }
                 }
-                let mut leaves = Vec::new();
-                flatten(topic.trim_start_matches('/'), &value, &mut leaves);
-                for (k, v) in leaves {
-                    columns.entry(k).or_default().push(v);
-                }
+                _ => {}
+            }
+            Ok(())
+        })?;
+        if scan.messages == 0 {
+            if let Some(cut) = &scan.cut {
+                return Err(Error::Log {
+                    path: path.to_path_buf(),
+                    message: format!("no whole chunk of messages in the log: it ends {cut}"),
+                });
             }
         }
-        let summary = mcap::Summary::read(&bytes).map_err(bad)?;
-        let mut metadata = BTreeMap::new();
-        if let Some(summary) = summary {
-            for index in &summary.metadata_indexes {
-                if let Ok(m) = mcap::read::metadata(&bytes, index) {
-                    metadata.extend(m.metadata);
-                }
-            }
+        // A cut between the topics of one tick: keep the ticks every topic reached.
+        let ticks = columns.values().map(Vec::len).fold(time.len(), usize::min);
+        time.truncate(ticks);
+        for c in columns.values_mut() {
+            c.truncate(ticks);
         }
         // The chain order of the joints is in the metadata (JSON objects are unordered).
         if let Some(order) = metadata.get("joints") {
@@ -152,6 +174,7 @@ impl Series {
             joint_names,
             events,
             metadata,
+            truncated: scan.cut,
         })
     }
 }
