@@ -100,6 +100,14 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Record<'_>) -> Result<()>) -> Re
                 continue;
             }
             Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
+            Err(mcap::McapError::UnexpectedEof) if out.kept == size && !in_summary => {
+                out.cut = cut(
+                    out.kept,
+                    &"the file ends after its last whole record, with no data-end record or \
+                      summary (an unfinished log: the run was killed)",
+                );
+                break;
+            }
             Err(e) => {
                 out.cut = cut(out.kept, &describe(&e));
                 break;
