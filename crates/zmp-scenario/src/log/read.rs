@@ -123,6 +123,19 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Record<'_>) -> Result<()>) -> Re
         match record {
             Record::DataEnd(_) => in_summary = true,
             _ if in_summary => {}
+            // The reader reserves the size a chunk declares before decompressing it: a
+            // damaged (or hostile) size field is refused here, not allocated.
+            Record::Chunk { header, .. } if header.uncompressed_size > MAX_RECORD => {
+                out.cut = cut(
+                    out.kept,
+                    &format!(
+                        "chunk {} declares {} bytes uncompressed, more than the limit of {MAX_RECORD}",
+                        out.chunks + 1,
+                        header.uncompressed_size
+                    ),
+                );
+                break;
+            }
             Record::Chunk { header, data } => {
                 let inner: std::result::Result<Vec<Record<'_>>, _> =
                     match mcap::read::ChunkReader::new(header, &data) {
