@@ -19,6 +19,7 @@ use serde_json::{Map, Value, json};
 use zmp_core::Status;
 use zmp_sim::{Event, Sample, signals};
 
+mod chunk;
 pub mod read;
 mod series;
 pub use series::Series;

@@ -85,6 +85,7 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Record<'_>) -> Result<()>) -> Re
         ..Scan::default()
     };
     let mut in_summary = false;
+    let mut chunk_buf = Vec::new();
     let cut = |at: u64, why: &dyn std::fmt::Display| Some(format!("at byte {at} of {size}: {why}"));
     while let Some(event) = reader.next_event() {
         let (opcode, body) = match event {
@@ -123,25 +124,8 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Record<'_>) -> Result<()>) -> Re
         match record {
             Record::DataEnd(_) => in_summary = true,
             _ if in_summary => {}
-            // The reader reserves the size a chunk declares before decompressing it: a
-            // damaged (or hostile) size field is refused here, not allocated.
-            Record::Chunk { header, .. } if header.uncompressed_size > MAX_RECORD => {
-                out.cut = cut(
-                    out.kept,
-                    &format!(
-                        "chunk {} declares {} bytes uncompressed, more than the limit of {MAX_RECORD}",
-                        out.chunks + 1,
-                        header.uncompressed_size
-                    ),
-                );
-                break;
-            }
             Record::Chunk { header, data } => {
-                let inner: std::result::Result<Vec<Record<'_>>, _> =
-                    match mcap::read::ChunkReader::new(header, &data) {
-                        Ok(r) => r.collect(),
-                        Err(e) => Err(e),
-                    };
+                let inner = super::chunk::records(&header, &data, MAX_RECORD, &mut chunk_buf);
                 match inner {
                     Ok(records) => {
                         for r in &records {
@@ -151,10 +135,7 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Record<'_>) -> Result<()>) -> Re
                         out.chunks += 1;
                     }
                     Err(e) => {
-                        out.cut = cut(
-                            out.kept,
-                            &format!("chunk {}: {}", out.chunks + 1, describe(&e)),
-                        );
+                        out.cut = cut(out.kept, &format!("chunk {}: {e}", out.chunks + 1));
                         break;
                     }
                 }
