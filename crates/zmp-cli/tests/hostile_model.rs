@@ -2,28 +2,15 @@
 //! exits 2 with a message naming the element, file or key, within a few seconds (before, a
 //! cyclic URDF grew to 3.5 GB and aborted, a 40,000-deep one overflowed the stack).
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Output;
+use std::time::Duration;
 
 /// `zmp validate scenario.toml` in `dir`, killed (and the test failed) after 20 s.
 fn validate(dir: &Path) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_zmp"))
-        .args(["validate", "scenario.toml"])
-        .current_dir(dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(20) {
-            child.kill().ok();
-            panic!("`zmp validate` did not finish within 20 s");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().unwrap()
+    common::zmp_within(&["validate", "scenario.toml"], dir, Duration::from_secs(20))
 }
 
 /// A scenario naming `model` (relative to it), with `extra` TOML appended, written into a

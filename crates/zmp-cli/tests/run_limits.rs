@@ -4,28 +4,15 @@
 //! `dt = 1e-300` panicked ("capacity overflow"), `substeps = 1000000` hung, and `dt = 100`
 //! with `duration = 6` exited 0 with every expectation passing over no tick.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Output;
+use std::time::Duration;
 
 /// Runs `zmp args` in `dir`, killed (and the test failed) after 60 s.
 fn zmp(args: &[&str], dir: &Path) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_zmp"))
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    let start = Instant::now();
-    while child.try_wait().expect("wait").is_none() {
-        if start.elapsed() > Duration::from_secs(60) {
-            let _ = child.kill();
-            panic!("zmp {args:?} still running after 60 s");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().expect("output")
+    common::zmp_within(args, dir, Duration::from_secs(60))
 }
 
 const BASE: &str = r#"[scenario]

@@ -137,82 +137,72 @@ pub fn run_scenario<'py>(
     every: Option<&Bound<'py, PyAny>>,
     max_steps: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    errors::guard(|| run_scenario_inner(py, scenario, seed, mcap, columns, every, max_steps))
-}
-
-fn run_scenario_inner<'py>(
-    py: Python<'py>,
-    scenario: &Bound<'py, PyAny>,
-    seed: Option<&Bound<'py, PyAny>>,
-    mcap: Option<PathBuf>,
-    columns: Option<Vec<String>>,
-    every: Option<&Bound<'py, PyAny>>,
-    max_steps: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let count = |v: &Bound<'py, PyAny>, name: &str, min: u64| {
-        errors::integer(v, &format!("`{name}`"), Kind::Config, min..=u64::MAX)
-    };
-    let seed = seed.map(|s| count(s, "seed", 0)).transpose()?;
-    let every = every.map_or(Ok(1), |e| count(e, "every", 1))?;
-    let every = Every(NonZeroU64::new(every).unwrap_or(NonZeroU64::MIN));
-    let max_steps =
-        max_steps.map_or(Ok(zmp_sim::DEFAULT_MAX_STEPS), |m| count(m, "max_steps", 1))?;
-    let loaded = load(scenario)?;
-    let joint_names = loaded
-        .model()
-        .map_err(errors::scenario)?
-        .model
-        .joint_names();
-    let all = zmp_sim::signals::columns(&joint_names);
-    let selected = match columns {
-        None => all,
-        Some(names) => {
-            let mut out = Vec::with_capacity(names.len());
-            for name in names {
-                let Some(c) = all.iter().find(|c| c.path == name) else {
-                    let available: Vec<&str> = all.iter().map(|c| c.path.as_str()).collect();
-                    return Err(errors::input(format!(
-                        "no column `{name}`; the columns are: {}",
-                        available.join(", ")
-                    )));
-                };
-                out.push(c.clone());
+    errors::guard(|| {
+        let count = |v: &Bound<'py, PyAny>, name: &str, min: u64| {
+            errors::integer(v, &format!("`{name}`"), Kind::Config, min..=u64::MAX)
+        };
+        let seed = seed.map(|s| count(s, "seed", 0)).transpose()?;
+        let every = every.map_or(Ok(1), |e| count(e, "every", 1))?;
+        let every = Every(NonZeroU64::new(every).unwrap_or(NonZeroU64::MIN));
+        let max_steps =
+            max_steps.map_or(Ok(zmp_sim::DEFAULT_MAX_STEPS), |m| count(m, "max_steps", 1))?;
+        let loaded = load(scenario)?;
+        let joint_names = loaded
+            .model()
+            .map_err(errors::scenario)?
+            .model
+            .joint_names();
+        let all = zmp_sim::signals::columns(&joint_names);
+        let selected = match columns {
+            None => all,
+            Some(names) => {
+                let mut out = Vec::with_capacity(names.len());
+                for name in names {
+                    let Some(c) = all.iter().find(|c| c.path == name) else {
+                        let available: Vec<&str> = all.iter().map(|c| c.path.as_str()).collect();
+                        return Err(errors::input(format!(
+                            "no column `{name}`; the columns are: {}",
+                            available.join(", ")
+                        )));
+                    };
+                    out.push(c.clone());
+                }
+                out
             }
-            out
+        };
+        let options = Options {
+            seed,
+            mcap: mcap.as_deref(),
+            max_steps,
+        };
+        let mut collect = Collect {
+            columns: selected.into_iter().map(|c| (c, Vec::new())).collect(),
+            every,
+            checked: Instant::now(),
+            error: None,
+        };
+        let outcome = py
+            .detach(|| zmp_scenario::run(&loaded, &options, &mut collect))
+            .map_err(errors::scenario)?;
+        if let Some(e) = collect.error {
+            return Err(e);
         }
-    };
-    let options = Options {
-        seed,
-        mcap: mcap.as_deref(),
-        max_steps,
-    };
-    let mut collect = Collect {
-        columns: selected.into_iter().map(|c| (c, Vec::new())).collect(),
-        every,
-        checked: Instant::now(),
-        error: None,
-    };
-    let outcome = py
-        .detach(|| zmp_scenario::run(&loaded, &options, &mut collect))
-        .map_err(errors::scenario)?;
-    if let Some(e) = collect.error {
-        return Err(e);
-    }
-    // One array per column of zmp-sim's signal table, keyed by its column path (the MCAP
-    // message path without the leading slash: `momentum.true`, `joints.knee.angle`).
-    let samples = PyDict::new(py);
-    for (column, values) in collect.columns {
-        samples.set_item(column.path, values.into_pyarray(py))?;
-    }
-    let out = PyDict::new(py);
-    out.set_item("samples", samples)?;
-    out.set_item("joint_names", outcome.joint_names.clone())?;
-    out.set_item("events", to_py(py, &outcome.events)?)?;
-    out.set_item("summary", to_py(py, &outcome.summary)?)?;
-    out.set_item("expectations", to_py(py, &outcome.verdicts)?)?;
-    out.set_item("fall_time", outcome.fall_time)?;
-    out.set_item("metadata", to_py(py, &outcome.metadata)?)?;
-    Ok(out)
+        // One array per column of zmp-sim's signal table, keyed by its column path (the MCAP
+        // message path without the leading slash: `momentum.true`, `joints.knee.angle`).
+        let samples = PyDict::new(py);
+        for (column, values) in collect.columns {
+            samples.set_item(column.path, values.into_pyarray(py))?;
+        }
+        let out = PyDict::new(py);
+        out.set_item("samples", samples)?;
+        out.set_item("joint_names", outcome.joint_names.clone())?;
+        out.set_item("events", to_py(py, &outcome.events)?)?;
+        out.set_item("summary", to_py(py, &outcome.summary)?)?;
+        out.set_item("expectations", to_py(py, &outcome.verdicts)?)?;
+        out.set_item("fall_time", outcome.fall_time)?;
+        out.set_item("metadata", to_py(py, &outcome.metadata)?)?;
+        Ok(out)
+    })
 }
 
 /// The built-in scenarios as `(name, description)` pairs, as `zmp list` prints them.

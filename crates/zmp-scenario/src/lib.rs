@@ -6,7 +6,7 @@
 //! with a [`summary::Summary`] and the verdicts of the scenario's [`expect::Expectations`].
 //! [`sweep`] builds the combinations of a parameter sweep and their rows. [`output`] writes
 //! files without losing anything (never over an input, atomically renamed when complete);
-//! [`recover`] rewrites a log cut short as a finished one.
+//! [`recover()`] rewrites a log cut short as a finished one.
 //!
 //! The built-in scenarios and models ([`assets`]) are compiled in: an installed copy needs no
 //! file of the source tree. Every failure is one [`Error`] with a [`Kind`]; front ends map

@@ -8,7 +8,7 @@
 //! POSIX filesystems, so the target holds either the earlier file or the new one, never half
 //! of one. A failed write removes the partial file ([`discard`]); a process killed with
 //! SIGKILL leaves it (a log's partial file can be rewritten as a finished log by
-//! [`crate::recover`]), and a later write refuses to replace it unless asked.
+//! [`crate::recover()`]), and a later write refuses to replace it unless asked.
 
 use std::fs::{File, OpenOptions};
 use std::path::{Path, PathBuf};

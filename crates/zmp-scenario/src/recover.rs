@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::log::{self, read::Scan};
 use crate::output;
 
-/// What [`recover`] kept.
+/// What [`recover()`] kept.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Recovered {
     /// The read of the input: chunks and messages kept, bytes kept of its size, and why it

@@ -98,3 +98,24 @@ pub fn stream(bytes: &[u8]) -> (usize, Option<String>) {
     }
     (n, None)
 }
+
+/// Runs `zmp args` in `dir`, killed (and the test failed) after `limit`: for inputs that
+/// once hung or grew without bound.
+pub fn zmp_within(args: &[&str], dir: &Path, limit: Duration) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_zmp"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let start = Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            panic!("zmp {args:?} still running after {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("output")
+}

@@ -10,7 +10,7 @@
 //! closes ([`write_options`]: the writer does not seek back to patch a half-written chunk),
 //! with no buffer between the writer and the file. A process killed with SIGKILL therefore
 //! leaves a file whose every closed chunk is whole: the standard MCAP readers (and
-//! [`Series::read`], [`crate::recover`]) read the run up to the last closed chunk, and lose
+//! [`Series::read`], [`crate::recover()`]) read the run up to the last closed chunk, and lose
 //! at most the open one (about [`CHUNK_SIZE`] of JSON, under a second of a leg run).
 
 use std::{collections::BTreeMap, fs::File, path::Path};
