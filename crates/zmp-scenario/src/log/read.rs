@@ -41,11 +41,7 @@ pub struct Scan {
 pub fn open(path: &Path) -> Result<(File, u64)> {
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
     if !meta.is_file() {
-        let what = if meta.is_dir() {
-            "a directory"
-        } else {
-            "a device, FIFO or socket"
-        };
+        let what = zmp_sim::builtin::file_kind(meta.file_type());
         return Err(Error::config(
             path.display().to_string(),
             format!("not a regular file ({what}): a log is an MCAP file"),
