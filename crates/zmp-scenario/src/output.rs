@@ -66,6 +66,32 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// What kind of thing is at `path`, for an error message.
+fn kind_of(m: &std::fs::Metadata) -> &'static str {
+    let t = m.file_type();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a directory"
+    } else {
+        "not a regular file"
+    }
+}
+
 fn refuse(path: &Path, message: impl Into<String>) -> Error {
     Error::config(path.display().to_string(), message)
 }
@@ -94,7 +120,7 @@ pub fn check(target: &Path, inputs: &[(&str, PathBuf)], replace: bool) -> Result
                 target,
                 format!(
                     "is {}, not a regular file: an output is written to a regular file",
-                    zmp_sim::builtin::file_kind(m.file_type())
+                    kind_of(&m)
                 ),
             ));
         }
@@ -173,13 +199,7 @@ pub fn write_file<E: From<Error>>(
 /// and an existing, non-empty one only if `replace`.
 pub fn check_dir(dir: &Path, replace: bool) -> Result<()> {
     match std::fs::metadata(dir) {
-        Ok(m) if !m.is_dir() => Err(refuse(
-            dir,
-            format!(
-                "is {}, not a directory",
-                zmp_sim::builtin::file_kind(m.file_type())
-            ),
-        )),
+        Ok(m) if !m.is_dir() => Err(refuse(dir, format!("is {}, not a directory", kind_of(&m)))),
         Ok(_) => {
             let mut entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
             if entries.next().is_some() && !replace {

@@ -162,9 +162,8 @@ fn read_model_file(path: &Path) -> Result<String, SimError> {
     })
 }
 
-/// What is at a path, for messages ("not a regular file (a FIFO)"): the one wording of the
-/// model loader, the log reader and the output checks.
-pub fn file_kind(t: std::fs::FileType) -> &'static str {
+/// What a file that is not a regular file is, for messages.
+fn file_kind(t: std::fs::FileType) -> &'static str {
     #[cfg(unix)]
     {
         use std::os::unix::fs::FileTypeExt;
@@ -183,8 +182,6 @@ pub fn file_kind(t: std::fs::FileType) -> &'static str {
     }
     if t.is_dir() {
         "a directory"
-    } else if t.is_file() {
-        "a regular file"
     } else {
         "of an unknown kind"
     }

@@ -41,7 +41,11 @@ pub struct Scan {
 pub fn open(path: &Path) -> Result<(File, u64)> {
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
     if !meta.is_file() {
-        let what = zmp_sim::builtin::file_kind(meta.file_type());
+        let what = if meta.is_dir() {
+            "a directory"
+        } else {
+            "a device, FIFO or socket"
+        };
         return Err(Error::config(
             path.display().to_string(),
             format!("not a regular file ({what}): a log is an MCAP file"),
