@@ -38,6 +38,7 @@ fn inputs<T: Real>() -> Vec<TickInput<T, 2>> {
             qd: [f(r[2]), f(r[3])],
             corner_forces: [f(r[4]), f(r[5]), f(r[6]), f(r[7])],
             k_ref: f(r[8]),
+            torques: [f(r[9]), f(r[10])],
         })
         .collect()
 }

@@ -7,7 +7,7 @@
 //!
 //! The run: the leg (`reference::DESKTOP_LEG`) on a fixed foot, integrated in f64 with
 //! `dynamics::forward_dynamics` (four semi-implicit Euler substeps per 1 ms tick). The ankle
-//! gets the torque of the f32 `MomentumController` with its default configuration and
+//! gets the torque of the f32 `MomentumController` with every addition on (`ControllerConfig::with_additions`: posture loop, estimator with `F_T` from its model, disturbance observer) and
 //! `K_ref = 0` (a step to 0.002 N m s at 0.3 s); the knee is a PD servo on a 1 Hz, 0.3 rad
 //! sinusoid that fades in over 0.1 s. The controller sees what sensors give, rounded to f32:
 //! encoder angles quantised to 2^14 counts per turn, rates, and four corner forces made from
@@ -77,8 +77,9 @@ fn quantise_angle(q: f64) -> f32 {
 fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
     let chain = DESKTOP_LEG;
     let chain32 = chain.cast::<f32>();
-    let mut ctl = MomentumController::new(chain32, ControllerConfig::for_chain(&chain32))
-        .expect("the reference leg and the default configuration are valid");
+    let config = ControllerConfig::for_chain(&chain32).with_additions();
+    let mut ctl = MomentumController::new(chain32, config)
+        .expect("the reference leg and the configuration with every addition are valid");
     let mut noise = Noise(0x2545_f491);
     let (mut q, mut qd) = ([0.0_f64; 2], [0.0_f64; 2]);
     let mut tau = [0.0, 0.0];
@@ -94,6 +95,7 @@ fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
             qd: qd.map(|v| v as f32),
             corner_forces: corner_forces(r.normal, p, &mut noise),
             k_ref: if t >= 0.3 { 0.002 } else { 0.0 },
+            torques: tau.map(|v| v as f32),
         };
         let out = ctl.tick(&input);
         rows.push((input, out));
@@ -126,6 +128,8 @@ fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
     special(&|i| i.q[1] = f32::NAN, 2);
     special(&|i| i.qd[0] = f32::NEG_INFINITY, 1);
     special(&|i| i.k_ref = f32::NAN, 2);
+    special(&|i| i.torques[1] = f32::NAN, 2); // the estimator predicts without the model
+    special(&|i| i.torques = [3e38, -3e38], 2); // absurd torques: the prediction overflows
     special(&|i| i.q = [3.0, -2.5], 2); // far from upright: large gravity moment
     special(&|i| i.corner_forces = [1e6, 1e6, 1e6, 1e6], 2); // absurd load
     // Finite inputs that overflow (flagged OVERFLOW, outputs zero where not finite).
@@ -202,21 +206,23 @@ fn render(rows: &[(TickInput<f32, 2>, TickOutput<f32>)]) -> String {
         rows.len()
     );
     s.push_str(
-        "/// Inputs per tick: `q[0], q[1], qd[0], qd[1], corner_forces[0..4], k_ref`.\n\
-         pub static INPUTS: [[u32; 9]; TICKS] = [\n",
+        "/// Inputs per tick: `q[0], q[1], qd[0], qd[1], corner_forces[0..4], k_ref, torques[0..2]`.\n\
+         pub static INPUTS: [[u32; 11]; TICKS] = [\n",
     );
     for (i, _) in rows {
         let vals = [i.q[0], i.q[1], i.qd[0], i.qd[1]]
             .into_iter()
             .chain(i.corner_forces)
-            .chain([i.k_ref]);
+            .chain([i.k_ref])
+            .chain(i.torques);
         let row: Vec<String> = vals.map(bits).collect();
         let _ = writeln!(s, "    [{}],", row.join(", "));
     }
     s.push_str(
         "];\n\n/// Host outputs per tick: `ankle_torque, momentum, delta_prime_law, delta_prime,\n\
-         /// zmp_command, cop_x, cop_y, normal_force, tangential_force, gravity_moment`.\n\
-         pub static OUTPUTS: [[u32; 10]; TICKS] = [\n",
+         /// zmp_command, cop_x, cop_y, normal_force, tangential_force, gravity_moment,\n\
+         /// momentum_reference, disturbance`.\n\
+         pub static OUTPUTS: [[u32; 12]; TICKS] = [\n",
     );
     for (_, o) in rows {
         let row: Vec<String> = o.values().into_iter().map(bits).collect();
@@ -247,6 +253,8 @@ fn firmware_vectors_are_current() {
         Status::INVALID_FORCE,
         Status::INVALID_JOINT,
         Status::INVALID_REFERENCE,
+        Status::INVALID_TORQUE,
+        Status::OVERFLOW,
     ] {
         assert!(
             statuses.iter().any(|s| s.contains(flag)),

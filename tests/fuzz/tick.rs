@@ -16,8 +16,9 @@ use arbitrary::Unstructured;
 use zmp_core::any::{AnyChain, AnyController, MAX_LINKS, array_from};
 use zmp_core::reference::DESKTOP_LEG;
 use zmp_core::{
-    Calibration, ControllerConfig, FilterState, Foot, Link, Real, Sagittal, Sole, SolePoint,
-    Status, TangentialForce, TickOutput,
+    Calibration, ControllerConfig, EstimatorConfig, FilterState, Foot, JointEstimate, Link,
+    ObserverConfig, PostureConfig, Real, Sagittal, Sole, SolePoint, Status, TangentialForce,
+    TickOutput,
 };
 
 /// A float type the target runs in: [`Real`], and widening to `f64` for the checks.
@@ -123,7 +124,24 @@ fn config<T: Float>(u: &mut Unstructured<'_>, h: f64) -> ControllerConfig<T> {
             cutoff: real(u, 30.0),
         }
     };
+    let additions = u.arbitrary::<bool>().unwrap_or(false);
+    let tangential_force = if additions && u.arbitrary::<bool>().unwrap_or(false) {
+        TangentialForce::Model
+    } else {
+        tangential_force
+    };
     ControllerConfig {
+        posture: additions.then(|| PostureConfig {
+            x_ref: real(u, 0.0),
+            rate: Some(real(u, 2.5)),
+        }),
+        estimator: additions.then(|| EstimatorConfig {
+            angle_noise: real(u, 1e-5),
+            acceleration_noise: real(u, 1.0),
+        }),
+        observer: additions.then(|| ObserverConfig {
+            rate: Some(real(u, 40.0)),
+        }),
         gain: real(u, 10.0),
         phi1: real(u, h),
         sole_margin: real(u, 0.005),
@@ -145,8 +163,20 @@ fn check_accepted<T: Float>(chain: &AnyChain<T>, cfg: &ControllerConfig<T>) {
     let sole = chain.foot().sole;
     let cutoff_ok = match cfg.tangential_force {
         TangentialForce::Zero => true,
+        TangentialForce::Model => cfg.estimator.is_some(),
         TangentialForce::MomentumDerivative { cutoff } => cutoff.is_finite() && v(cutoff) > 0.0,
     };
+    let rate_ok = |r: Option<T>| r.is_none_or(|r| r.is_finite() && v(r) >= 0.0);
+    let additions_ok = cfg
+        .posture
+        .is_none_or(|p| p.x_ref.is_finite() && rate_ok(p.rate))
+        && cfg.estimator.is_none_or(|e| {
+            e.angle_noise.is_finite()
+                && v(e.angle_noise) > 0.0
+                && e.acceleration_noise.is_finite()
+                && v(e.acceleration_noise) > 0.0
+        })
+        && cfg.observer.is_none_or(|o| rate_ok(o.rate));
     let ok = cfg.gain.is_finite()
         && v(cfg.gain) >= 0.0
         && cfg.phi1.is_finite()
@@ -160,6 +190,7 @@ fn check_accepted<T: Float>(chain: &AnyChain<T>, cfg: &ControllerConfig<T>) {
         && cfg.dt.is_finite()
         && v(cfg.dt) > 0.0
         && cutoff_ok
+        && additions_ok
         && cfg.calibration.is_finite();
     assert!(
         ok,
@@ -173,6 +204,7 @@ struct Reading<T> {
     qd: Vec<T>,
     corner_forces: [T; 4],
     k_ref: T,
+    torques: Vec<T>,
 }
 
 fn reading<T: Float>(u: &mut Unstructured<'_>, len: usize) -> Reading<T> {
@@ -182,11 +214,15 @@ fn reading<T: Float>(u: &mut Unstructured<'_>, len: usize) -> Reading<T> {
     let qd = (0..len)
         .map(|i| real(u, if i % 2 == 0 { 0.2 } else { -0.3 }))
         .collect();
+    let corner_forces = [3.0, 3.0, 2.0, 2.0].map(|f| real(u, f));
+    let k_ref = real(u, 0.001);
+    let torques = (0..len).map(|_| real(u, 0.01)).collect();
     Reading {
         q,
         qd,
-        corner_forces: [3.0, 3.0, 2.0, 2.0].map(|f| real(u, f)),
-        k_ref: real(u, 0.001),
+        corner_forces,
+        k_ref,
+        torques,
     }
 }
 
@@ -256,20 +292,50 @@ fn case<T: Float>(u: &mut Unstructured<'_>, n: usize) {
                 }
             }
             14 => {
+                let some = |u: &mut Unstructured<'_>| u.arbitrary::<bool>().unwrap_or(false);
+                let previous_momentum = some(u).then(|| real(u, 0.0));
+                let tangential_force = real(u, 0.0);
+                let n = chain.n();
+                // Entries past the chain's joints are zero in what the controller gives back.
+                let joints = |u: &mut Unstructured<'_>| {
+                    core::array::from_fn(|j| if j < n { real(u, 0.1) } else { T::zero() })
+                };
+                let joint_estimate = some(u).then(|| JointEstimate {
+                    q: joints(u),
+                    qd: joints(u),
+                });
+                let observer_previous = some(u).then(|| (real(u, 0.0), real(u, 0.0)));
                 let state = FilterState {
-                    previous_momentum: if u.arbitrary::<bool>().unwrap_or(false) {
-                        Some(real(u, 0.0))
-                    } else {
-                        None
-                    },
-                    tangential_force: real(u, 0.0),
+                    previous_momentum,
+                    tangential_force,
+                    joint_estimate,
+                    observer_previous,
+                    disturbance: real(u, 0.0),
                 };
                 ctl.set_filter_state(state);
                 let got = ctl.filter_state();
+                let fin = |x: &[T]| x.iter().all(|v| v.is_finite());
                 let finite = state.tangential_force.is_finite()
-                    && state.previous_momentum.is_none_or(|p| p.is_finite());
+                    && state.previous_momentum.is_none_or(|p| p.is_finite())
+                    && state.joint_estimate.is_none_or(|e| fin(&e.q) && fin(&e.qd))
+                    && state.observer_previous.is_none_or(|(a, b)| fin(&[a, b]))
+                    && state.disturbance.is_finite();
                 if finite {
-                    assert_eq!(got, state, "set_filter_state did not take");
+                    // The parts of an addition that is off are not kept.
+                    let cfg = ctl.config();
+                    let want = FilterState {
+                        joint_estimate: state.joint_estimate.filter(|_| cfg.estimator.is_some()),
+                        observer_previous: state
+                            .observer_previous
+                            .filter(|_| cfg.observer.is_some()),
+                        disturbance: if cfg.observer.is_some() {
+                            state.disturbance
+                        } else {
+                            T::zero()
+                        },
+                        ..state
+                    };
+                    assert_eq!(got, want, "set_filter_state did not take");
                 } else {
                     assert!(
                         got.previous_momentum.is_none() && got.tangential_force == T::zero(),
@@ -285,7 +351,7 @@ fn case<T: Float>(u: &mut Unstructured<'_>, n: usize) {
 /// One tick, checked; with `repeat`, ticked twice from the same state (same bits expected).
 fn tick_and_check<T: Float>(ctl: &mut AnyController<T>, r: &Reading<T>, repeat: bool) {
     let before = *ctl;
-    let out = ctl.tick(&r.q, &r.qd, r.corner_forces, r.k_ref);
+    let out = ctl.tick(&r.q, &r.qd, &r.torques, r.corner_forces, r.k_ref);
     let what = || {
         format!(
             "{n} links, q {:?}, qd {:?}, corner forces {:?}, k_ref {:?}, config {:?}, filter \
@@ -304,7 +370,7 @@ fn tick_and_check<T: Float>(ctl: &mut AnyController<T>, r: &Reading<T>, repeat: 
     if repeat {
         // The tick is a function of the state and the input: once more from the same state.
         let mut again = before;
-        let out2 = again.tick(&r.q, &r.qd, r.corner_forces, r.k_ref);
+        let out2 = again.tick(&r.q, &r.qd, &r.torques, r.corner_forces, r.k_ref);
         let bits = |o: &TickOutput<T>| o.values().map(Into::<f64>::into).map(f64::to_bits);
         assert!(
             bits(&out) == bits(&out2) && out.status == out2.status,
@@ -350,10 +416,11 @@ fn check_tick<T: Float>(
         );
     }
     let s = out.status;
+    let torques: [T; MAX_LINKS] = array_from(&r.torques);
     assert_eq!(
-        s.bits() & !0x7f,
-        0,
-        "status has bits that are no flag: {s:?}\n{}",
+        s.contains(Status::INVALID_TORQUE),
+        cfg.estimator.is_some() && !torques[..n].iter().all(|x| x.is_finite()),
+        "INVALID_TORQUE\n{}",
         what()
     );
 

@@ -104,6 +104,11 @@ pub struct RunArgs {
     /// replacing the plot files of the same names (see "Files" below).
     #[arg(long)]
     pub force: bool,
+    /// Also run the scenario with the other controller (the paper's law if the scenario
+    /// turns on an addition — posture loop, estimator, observer — otherwise the law with them)
+    /// and print both summaries side by side (the second run writes no log or plots)
+    #[arg(long)]
+    pub compare: bool,
 }
 
 /// `zmp sweep`.

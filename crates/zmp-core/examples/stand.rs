@@ -32,6 +32,7 @@ fn main() {
             qd,
             corner_forces: reading.corner_forces,
             k_ref,
+            torques: rig.tau,
         });
         let knee_ref = 0.3 * (1.0 - (-t / 0.1f64).exp()) * (std::f64::consts::PI * t).sin();
         let knee = 8.0 * (knee_ref - q[1]) - 0.3 * qd[1];

@@ -13,7 +13,8 @@
 
 use crate::Real;
 use crate::controller::{
-    ConfigError, ControllerConfig, FilterState, MomentumController, TickInput, TickOutput,
+    ConfigError, ControllerConfig, FilterState, JointEstimate, MomentumController, TickInput,
+    TickOutput,
 };
 use crate::dynamics::FixedFootRig;
 use crate::model::{Chain, Foot, Link, ModelError};
@@ -225,14 +226,23 @@ impl<T: Real> AnyController<T> {
         Ok(map_any_n!(chain, c => MomentumController::new(c, config)?))
     }
 
-    /// One tick ([`MomentumController::tick`]) with the joint readings as slices of the
-    /// chain's length; a missing entry reads as NaN and sets `INVALID_JOINT`.
-    pub fn tick(&mut self, q: &[T], qd: &[T], corner_forces: [T; 4], k_ref: T) -> TickOutput<T> {
+    /// One tick ([`MomentumController::tick`]) with the joint readings and the last hold's
+    /// joint torques as slices of the chain's length; a missing angle or rate reads as NaN
+    /// and sets `INVALID_JOINT` (a missing torque: `INVALID_TORQUE` with the estimator on).
+    pub fn tick(
+        &mut self,
+        q: &[T],
+        qd: &[T],
+        torques: &[T],
+        corner_forces: [T; 4],
+        k_ref: T,
+    ) -> TickOutput<T> {
         any_n!(self, c => c.tick(&TickInput {
             q: array_from(q),
             qd: array_from(qd),
             corner_forces,
             k_ref,
+            torques: array_from(torques),
         }))
     }
 
@@ -251,14 +261,37 @@ impl<T: Real> AnyController<T> {
         any_n!(self, c => c.set_config(config))
     }
 
-    /// [`MomentumController::filter_state`].
-    pub fn filter_state(&self) -> FilterState<T> {
-        any_n!(self, c => c.filter_state())
+    /// [`MomentumController::filter_state`], the joint estimate padded with zeros to
+    /// [`MAX_LINKS`] joints.
+    pub fn filter_state(&self) -> FilterState<T, MAX_LINKS> {
+        any_n!(self, c => {
+            let s = c.filter_state();
+            FilterState {
+                previous_momentum: s.previous_momentum,
+                tangential_force: s.tangential_force,
+                joint_estimate: s.joint_estimate.map(|e| JointEstimate {
+                    q: padded(&e.q),
+                    qd: padded(&e.qd),
+                }),
+                observer_previous: s.observer_previous,
+                disturbance: s.disturbance,
+            }
+        })
     }
 
-    /// [`MomentumController::set_filter_state`].
-    pub fn set_filter_state(&mut self, state: FilterState<T>) {
-        any_n!(self, c => c.set_filter_state(state));
+    /// [`MomentumController::set_filter_state`] from a state of
+    /// [`AnyController::filter_state`] (entries past the chain's joints are ignored).
+    pub fn set_filter_state(&mut self, state: FilterState<T, MAX_LINKS>) {
+        any_n!(self, c => c.set_filter_state(FilterState {
+            previous_momentum: state.previous_momentum,
+            tangential_force: state.tangential_force,
+            joint_estimate: state.joint_estimate.map(|e| JointEstimate {
+                q: array_from(&e.q),
+                qd: array_from(&e.qd),
+            }),
+            observer_previous: state.observer_previous,
+            disturbance: state.disturbance,
+        }));
     }
 
     /// [`MomentumController::reset`].
@@ -311,6 +344,15 @@ impl<T: Real> AnyRig<T> {
     }
 }
 
+/// `values` in an array of [`MAX_LINKS`], padded with zeros.
+fn padded<T: Real>(values: &[T]) -> [T; MAX_LINKS] {
+    let mut out = [T::zero(); MAX_LINKS];
+    for (o, v) in out.iter_mut().zip(values) {
+        *o = *v;
+    }
+    out
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -337,7 +379,7 @@ mod tests {
     #[test]
     fn dispatched_tick_equals_the_direct_tick() {
         let leg = DESKTOP_LEG;
-        let config = ControllerConfig::for_chain(&leg);
+        let config = ControllerConfig::for_chain(&leg).with_additions();
         let mut direct = MomentumController::new(leg, config).unwrap();
         let mut any = AnyController::new(AnyChain::N2(leg), config).unwrap();
         let input = TickInput {
@@ -345,12 +387,33 @@ mod tests {
             qd: [0.2, 0.3],
             corner_forces: [2.0, 2.1, 2.5, 2.4],
             k_ref: 0.001,
+            torques: [0.01, -0.02],
         };
         for _ in 0..3 {
             let a = direct.tick(&input);
-            let b = any.tick(&input.q, &input.qd, input.corner_forces, input.k_ref);
+            let b = any.tick(
+                &input.q,
+                &input.qd,
+                &input.torques,
+                input.corner_forces,
+                input.k_ref,
+            );
             assert_eq!(a, b);
         }
+        // The state moves through the padded form unchanged.
+        let mut moved = AnyController::new(AnyChain::N2(leg), config).unwrap();
+        moved.set_filter_state(any.filter_state());
+        let (a, b) = (
+            direct.tick(&input),
+            moved.tick(
+                &input.q,
+                &input.qd,
+                &input.torques,
+                input.corner_forces,
+                input.k_ref,
+            ),
+        );
+        assert_eq!(a, b);
     }
 
     #[test]
@@ -358,7 +421,7 @@ mod tests {
         let leg = DESKTOP_LEG;
         let mut any =
             AnyController::new(AnyChain::N2(leg), ControllerConfig::for_chain(&leg)).unwrap();
-        let out = any.tick(&[0.0], &[0.0, 0.0], [2.5; 4], 0.0);
+        let out = any.tick(&[0.0], &[0.0, 0.0], &[0.0, 0.0], [2.5; 4], 0.0);
         assert!(out.status.contains(crate::Status::INVALID_JOINT));
         assert_eq!(out.ankle_torque, 0.0);
     }

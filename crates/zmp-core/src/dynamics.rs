@@ -13,7 +13,7 @@
 //! with `c_i` the COM of link `i` and `o_j` the position of joint `j`. `M` is assembled column
 //! by column from this with unit accelerations and no gravity or rates.
 
-use crate::{Chain, JointState, Real, forward_kinematics};
+use crate::{Chain, ChainState, JointState, Real, Sagittal, forward_kinematics};
 use nalgebra::{SMatrix, SVector};
 
 fn torques_with_gravity<T: Real, const N: usize>(
@@ -21,7 +21,15 @@ fn torques_with_gravity<T: Real, const N: usize>(
     joints: &JointState<T, N>,
     gravity: T,
 ) -> [T; N] {
-    let state = forward_kinematics(chain, joints);
+    torques_of_state(chain, &forward_kinematics(chain, joints), gravity)
+}
+
+/// The virtual-work sum of the module documentation for a computed kinematic `state`.
+fn torques_of_state<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    state: &ChainState<T, N>,
+    gravity: T,
+) -> [T; N] {
     let mut tau = [T::zero(); N];
     for (j, (tau_j, joint)) in tau.iter_mut().zip(state.links.iter()).enumerate() {
         let o = joint.joint;
@@ -53,24 +61,85 @@ pub fn mass_matrix_and_bias<T: Real, const N: usize>(
     q: &[T; N],
     qd: &[T; N],
 ) -> (SMatrix<T, N, N>, SVector<T, N>) {
-    let rest = JointState::at_rest(*q);
-    let bias = SVector::from(torques_with_gravity(
-        chain,
-        &rest.with_rates(*qd),
-        chain.gravity,
-    ));
+    let state = forward_kinematics(chain, &JointState::at_rest(*q).with_rates(*qd));
+    mass_matrix_and_bias_at(chain, &state)
+}
+
+/// `M` and `b` of [`mass_matrix_and_bias`] from the kinematics `state` of angles and rates
+/// with **zero accelerations** (one forward-kinematics pass, as the controller tick has it).
+///
+/// The velocity of link `i`'s COM due to joint `j <= i` is `q_dot_j (r_z, -r_x)` with
+/// `r = c_i - o_j` (rotation about +y), and its pitch rate is `sum_{j <= i} q_dot_j`, so the
+/// kinetic energy `sum_i (m_i |c_dot_i|² + I_i omega_i²) / 2` gives
+///
+/// ```text
+/// M_jk = sum_{i >= max(j, k)} [ I_i + m_i (c_i - o_j) . (c_i - o_k) ]
+/// ```
+///
+/// and the bias is the torque of the zero-acceleration state (the virtual-work sum with the
+/// centripetal accelerations and gravity alone).
+pub fn mass_matrix_and_bias_at<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    state: &ChainState<T, N>,
+) -> (SMatrix<T, N, N>, SVector<T, N>) {
+    let bias = SVector::from(torques_of_state(chain, state, chain.gravity));
     let mut mass = SMatrix::<T, N, N>::zeros();
-    for (k, mut column) in mass.column_iter_mut().enumerate() {
-        let mut unit = rest;
-        if let Some(a) = unit.qdd.get_mut(k) {
-            *a = T::one();
-        }
-        let tau = torques_with_gravity(chain, &unit, T::zero());
-        for (m, t) in column.iter_mut().zip(tau.iter()) {
-            *m = *t;
+    let bodies = chain.links.iter().zip(state.links.iter());
+    for (i, (link, body)) in bodies.enumerate() {
+        // Link i contributes to every (j, k) with j, k <= i.
+        for (j, joint_j) in state.links.iter().enumerate().take(i + 1) {
+            let rj = body.com - joint_j.joint;
+            for (k, joint_k) in state.links.iter().enumerate().take(i + 1) {
+                let rk = body.com - joint_k.joint;
+                if let Some(m) = mass.get_mut((j, k)) {
+                    *m += link.inertia + link.mass * (rj.x * rk.x + rj.z * rk.z);
+                }
+            }
         }
     }
     (mass, bias)
+}
+
+/// The rate of the linear momentum, `dP/dt = sum_i m_i c_ddot_i` (N; `(F_T, F_N - M g)` by
+/// Newton, the foot still), at the kinematics `state` of angles and rates with zero
+/// accelerations, under the joint accelerations `qdd` (rad/s²):
+/// `c_ddot_i = a0_i + sum_{j <= i} qdd_j (r_z, -r_x)`, `r = c_i - o_j`, with `a0_i` the
+/// centripetal acceleration in `state`.
+pub fn linear_momentum_rate<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    state: &ChainState<T, N>,
+    qdd: &[T; N],
+) -> Sagittal<T> {
+    let centripetal = chain
+        .links
+        .iter()
+        .zip(state.links.iter())
+        .fold(Sagittal::zeros(), |acc, (link, body)| {
+            acc + body.com_acc * link.mass
+        });
+    centripetal + driven_momentum_rate(chain, state, qdd)
+}
+
+/// The part of [`linear_momentum_rate`] that the joint accelerations `qdd` (rad/s²) drive,
+/// `sum_i m_i sum_{j <= i} qdd_j (r_z, -r_x)` with `r = c_i - o_j` (N): linear in `qdd`.
+pub fn driven_momentum_rate<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    state: &ChainState<T, N>,
+    qdd: &[T; N],
+) -> Sagittal<T> {
+    let bodies = chain.links.iter().zip(state.links.iter());
+    bodies
+        .enumerate()
+        .fold(Sagittal::zeros(), |acc, (i, (link, body))| {
+            let driven = state.links.iter().zip(qdd.iter()).take(i + 1).fold(
+                Sagittal::zeros(),
+                |a, (joint, qdd_j)| {
+                    let r = body.com - joint.joint;
+                    a + Sagittal::new(r.z, -r.x) * *qdd_j
+                },
+            );
+            acc + driven * link.mass
+        })
 }
 
 /// Forward dynamics on a fixed foot: the joint accelerations (rad/s²) under joint torques

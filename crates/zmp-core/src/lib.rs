@@ -26,6 +26,8 @@
 //! - [`cop`]: centre of pressure from four corner force sensors, with calibration.
 //! - [`ankle`]: the ankle torque that puts the reaction through a wanted point (eqs. 5–7).
 //! - [`controller`]: the momentum controller (eq. 14 with gain `k`), per-tick, with status.
+//! - [`posture`], [`estimator`], [`observer`]: the optional additions to the law (a posture
+//!   outer loop, a model-based joint-state estimator, a disturbance observer).
 //! - [`reference`](mod@reference): the desktop leg of `models/leg.urdf` as a `const`.
 //! - [`any`]: one type for every link count 1..=6 ([`any::AnyChain`], [`any::AnyController`],
 //!   [`any::AnyRig`]) for hosts that read the model at run time.
@@ -52,9 +54,12 @@ pub mod any;
 pub mod controller;
 pub mod cop;
 pub mod dynamics;
+pub mod estimator;
 pub mod kinematics;
 pub mod model;
 pub mod momentum;
+pub mod observer;
+pub mod posture;
 pub mod reaction;
 pub mod reference;
 pub mod sagittal;
@@ -64,12 +69,15 @@ pub mod serde_array;
 mod status;
 
 pub use controller::{
-    ConfigError, ControllerConfig, ControllerSettings, FilterState, MomentumController,
-    TangentialForce, TickInput, TickOutput,
+    ConfigError, ControllerConfig, ControllerSettings, FilterState, JointEstimate,
+    MomentumController, TangentialForce, TickInput, TickOutput,
 };
 pub use cop::{Calibration, CenterOfPressure, CopReading};
+pub use estimator::EstimatorConfig;
 pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};
 pub use model::{Chain, Foot, Link, ModelError, Sole};
+pub use observer::ObserverConfig;
+pub use posture::PostureConfig;
 pub use sagittal::{Sagittal, SolePoint};
 pub use scalar::Real;
 pub use status::Status;

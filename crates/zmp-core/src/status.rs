@@ -28,6 +28,10 @@ impl Status {
     /// by `F_N`): each output that would not be finite is zero, and the ankle torque is the
     /// safe zero.
     pub const OVERFLOW: Self = Self(1 << 6);
+    /// A joint torque of the input (the last hold's, read by the estimator) was not finite:
+    /// the estimator predicted without the model that tick. The law is still applied, so
+    /// this flag is not part of [`Status::INVALID`].
+    pub const INVALID_TORQUE: Self = Self(1 << 7);
 
     /// All `INVALID_*` flags and `OVERFLOW`.
     pub const INVALID: Self = Self(
@@ -42,9 +46,9 @@ impl Status {
         self.0
     }
 
-    /// Flags from raw bits (unknown bits are dropped).
+    /// Flags from raw bits (all eight bits are flags).
     pub const fn from_bits(bits: u8) -> Self {
-        Self(bits & 0b111_1111)
+        Self(bits)
     }
 
     /// `true` if every flag of `other` is set in `self`.
@@ -79,7 +83,7 @@ impl Status {
 
     /// The names of the set flags, in bit order.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
-        const NAMES: [(Status, &str); 7] = [
+        const NAMES: [(Status, &str); 8] = [
             (Status::CLAMPED, "clamped"),
             (Status::SATURATED, "saturated"),
             (Status::UNLOADED, "unloaded"),
@@ -87,6 +91,7 @@ impl Status {
             (Status::INVALID_FORCE, "invalid_force"),
             (Status::INVALID_REFERENCE, "invalid_reference"),
             (Status::OVERFLOW, "overflow"),
+            (Status::INVALID_TORQUE, "invalid_torque"),
         ];
         NAMES
             .into_iter()
@@ -126,19 +131,10 @@ impl serde::Serialize for Status {
     }
 }
 
-/// Reads the bits of [`Status::bits`]; a bit that is no flag is an error (not dropped, as
-/// [`Status::from_bits`] does).
+/// Reads the bits of [`Status::bits`] (a number outside `0..=255` is an error).
 #[cfg(feature = "serde")]
 impl<'de> serde::Deserialize<'de> for Status {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let bits = <u8 as serde::Deserialize>::deserialize(deserializer)?;
-        let status = Self::from_bits(bits);
-        if status.0 != bits {
-            return Err(serde::de::Error::invalid_value(
-                serde::de::Unexpected::Unsigned(bits.into()),
-                &"status bits 0..=127",
-            ));
-        }
-        Ok(status)
+        <u8 as serde::Deserialize>::deserialize(deserializer).map(Self::from_bits)
     }
 }

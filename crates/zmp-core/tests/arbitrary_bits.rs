@@ -13,9 +13,10 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::cell::Cell;
 use zmp_core::{
-    Calibration, ControllerConfig, CopReading, FilterState, JointState, MomentumController, Real,
-    Status, TangentialForce, TickInput, TickOutput, cop::center_of_pressure, forward_kinematics,
-    momentum, reference::DESKTOP_LEG,
+    Calibration, ControllerConfig, CopReading, EstimatorConfig, FilterState, JointEstimate,
+    JointState, MomentumController, ObserverConfig, PostureConfig, Real, Status, TangentialForce,
+    TickInput, TickOutput, cop::center_of_pressure, forward_kinematics, momentum,
+    reference::DESKTOP_LEG,
 };
 
 /// Cases per precision (each two ticks); `PROPTEST_CASES` overrides.
@@ -74,15 +75,20 @@ fn setting(nominal: f64) -> impl Strategy<Value = Value> + Clone {
     ]
 }
 
-/// q0, q1, qd0, qd1, four cells, K_ref.
-fn tick_values() -> impl Strategy<Value = [Value; 9]> {
+/// q0, q1, qd0, qd1, four cells, K_ref, two joint torques.
+fn tick_values() -> impl Strategy<Value = [Value; 11]> {
     (
         prop::array::uniform2(value(0.0, 0.6)),
         prop::array::uniform2(value(0.0, 3.0)),
         prop::array::uniform4(value(2.6, 3.0)),
         value(0.0, 0.05),
+        prop::array::uniform2(value(0.0, 0.5)),
     )
-        .prop_map(|(q, qd, c, k)| [q[0], q[1], qd[0], qd[1], c[0], c[1], c[2], c[3], k])
+        .prop_map(|(q, qd, c, k, t)| {
+            [
+                q[0], q[1], qd[0], qd[1], c[0], c[1], c[2], c[3], k, t[0], t[1],
+            ]
+        })
 }
 
 #[derive(Clone, Debug)]
@@ -94,7 +100,13 @@ struct Case {
     /// previous momentum (if `has_previous`), filtered F_T.
     state: [Value; 2],
     has_previous: bool,
-    ticks: [[Value; 9]; 2],
+    /// With every addition on: posture x_ref and rate, estimator angle and acceleration
+    /// noise, observer rate (a rate of exactly `-1` stands for "not given").
+    additions: Option<[Value; 5]>,
+    /// The additions' state: estimate q0, q1, qd0, qd1 (if `has_previous`), observer's last
+    /// K and rate, disturbance.
+    addition_state: [Value; 7],
+    ticks: [[Value; 11]; 2],
 }
 
 fn case() -> impl Strategy<Value = Case> {
@@ -116,14 +128,31 @@ fn case() -> impl Strategy<Value = Case> {
         prop::array::uniform2(value(0.0, 1.0)),
         any::<bool>(),
         prop::array::uniform2(tick_values()),
+        prop::option::weighted(
+            0.5,
+            (
+                setting(0.0),
+                setting(2.5),
+                setting(1e-5),
+                setting(1.0),
+                setting(40.0),
+            )
+                .prop_map(|a| [a.0, a.1, a.2, a.3, a.4]),
+        ),
+        (
+            prop::array::uniform4(value(0.0, 1.0)),
+            prop::array::uniform3(value(0.0, 0.1)),
+        ),
     )
         .prop_map(
-            |(c, zero_tangential, (g, o), state, has_previous, ticks)| Case {
+            |(c, zero_tangential, (g, o), state, has_previous, ticks, additions, (e, d))| Case {
                 config: [c.0, c.1, c.2, c.3, c.4, c.5, c.6],
                 zero_tangential,
                 calibration: [g[0], g[1], g[2], g[3], o[0], o[1], o[2], o[3]],
                 state,
                 has_previous,
+                additions,
+                addition_state: [e[0], e[1], e[2], e[3], d[0], d[1], d[2]],
                 ticks,
             },
         )
@@ -149,12 +178,45 @@ fn controller<T: Real>(case: &Case) -> Option<MomentumController<T, 2>> {
             gain: [cal[0], cal[1], cal[2], cal[3]],
             offset: [cal[4], cal[5], cal[6], cal[7]],
         },
+        posture: None,
+        estimator: None,
+        observer: None,
+    };
+    let config = match case.additions {
+        None => config,
+        Some(a) => {
+            let a = a.map(Value::get::<T>);
+            ControllerConfig {
+                posture: Some(PostureConfig {
+                    x_ref: a[0],
+                    rate: Some(a[1]),
+                }),
+                estimator: Some(EstimatorConfig {
+                    angle_noise: a[2],
+                    acceleration_noise: a[3],
+                }),
+                observer: Some(ObserverConfig { rate: Some(a[4]) }),
+                tangential_force: if case.zero_tangential {
+                    TangentialForce::Zero
+                } else {
+                    TangentialForce::Model
+                },
+                ..config
+            }
+        }
     };
     // A refused configuration is `bad_input.rs`'s business; here only the tick.
     let mut ctl = MomentumController::new(chain, config).ok()?;
+    let e = case.addition_state.map(Value::get::<T>);
     ctl.set_filter_state(FilterState {
         previous_momentum: case.has_previous.then(|| case.state[0].get()),
         tangential_force: case.state[1].get(),
+        joint_estimate: case.has_previous.then_some(JointEstimate {
+            q: [e[0], e[1]],
+            qd: [e[2], e[3]],
+        }),
+        observer_previous: case.has_previous.then_some((e[4], e[5])),
+        disturbance: e[6],
     });
     Some(ctl)
 }
@@ -164,7 +226,12 @@ fn finite<T: Real>(v: &[T]) -> bool {
 }
 
 /// Checks one tick's output against the rules of the module documentation.
-fn check<T: Real>(ctl: &MomentumController<T, 2>, input: &TickInput<T, 2>, out: &TickOutput<T>) {
+fn check<T: Real>(
+    ctl: &MomentumController<T, 2>,
+    after: &MomentumController<T, 2>,
+    input: &TickInput<T, 2>,
+    out: &TickOutput<T>,
+) {
     let chain = ctl.chain();
     let cfg = ctl.config();
     let s = out.status;
@@ -223,9 +290,22 @@ fn check<T: Real>(ctl: &MomentumController<T, 2>, input: &TickInput<T, 2>, out: 
         }
     }
 
-    // The encoder estimates: the honest value, or zero with a flag.
+    // The estimator's flag: exactly the non-finite torques, when it is on.
+    assert_eq!(
+        s.contains(Status::INVALID_TORQUE),
+        cfg.estimator.is_some() && !finite(&input.torques),
+        "{s:?}"
+    );
+
+    // The encoder estimates: the honest value (of the encoders, or of the estimator's new
+    // estimate), or zero with a flag.
+    let estimate = after.filter_state().joint_estimate;
+    let (q, qd) = match (cfg.estimator, estimate) {
+        (Some(_), Some(e)) => (e.q, e.qd),
+        _ => (input.q, input.qd),
+    };
     if joints_ok {
-        let state = forward_kinematics(chain, &JointState::at_rest(input.q).with_rates(input.qd));
+        let state = forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd));
         let honest = [
             (
                 momentum::angular_momentum_psi(chain, &state, cfg.phi1),
@@ -312,10 +392,11 @@ fn every_output_finite_for_any_bits<T: Real>() {
                     qd: [v[2], v[3]],
                     corner_forces: [v[4], v[5], v[6], v[7]],
                     k_ref: v[8],
+                    torques: [v[9], v[10]],
                 };
                 let before = ctl;
                 let out = ctl.tick(&input);
-                check(&before, &input, &out);
+                check(&before, &ctl, &input, &out);
                 ran.set(ran.get() + 1);
                 law.set(law.get() + u32::from(out.status.law_applied()));
             }

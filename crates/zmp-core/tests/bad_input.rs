@@ -2,8 +2,10 @@
 //! values in every input position, alone and in every pair of positions (enumerated as PX4
 //! does for setpoints). Every output must be finite, the torque within its limit, the flags
 //! exactly the expected ones, and the torque the safe zero whenever the law could not be
-//! applied. (Arbitrary bit patterns everywhere, state and configuration included:
-//! `arbitrary_bits.rs`.)
+//! applied. The enumeration runs for the paper's law and again with every addition on
+//! (posture loop, estimator with `F_T` from its model, observer), whose input also includes
+//! the last hold's joint torques and whose state carries bad values from tick to tick.
+//! (Arbitrary bit patterns everywhere, state and configuration included: `arbitrary_bits.rs`.)
 
 mod common;
 use common::{f, leg};
@@ -30,11 +32,13 @@ const SPECIAL: [f64; 15] = [
     1e308,
     f64::MAX,
 ];
-/// q0, q1, qd0, qd1, four corner forces, K_ref.
-const POSITIONS: usize = 9;
+/// q0, q1, qd0, qd1, four corner forces, K_ref, two joint torques.
+const POSITIONS: usize = 11;
 
 fn nominal() -> [f64; POSITIONS] {
-    [0.05, -0.1, 0.2, -0.3, 3.0, 3.0, 2.0, 2.0, 0.001]
+    [
+        0.05, -0.1, 0.2, -0.3, 3.0, 3.0, 2.0, 2.0, 0.001, 0.01, -0.02,
+    ]
 }
 
 fn input<T: Real>(v: &[f64; POSITIONS]) -> TickInput<T, 2> {
@@ -44,6 +48,7 @@ fn input<T: Real>(v: &[f64; POSITIONS]) -> TickInput<T, 2> {
         qd: [c(2), c(3)],
         corner_forces: [c(4), c(5), c(6), c(7)],
         k_ref: c(8),
+        torques: [c(9), c(10)],
     }
 }
 
@@ -51,7 +56,7 @@ fn input<T: Real>(v: &[f64; POSITIONS]) -> TickInput<T, 2> {
 /// invalid flag per non-finite input, `OVERFLOW` for finite cell readings whose sum
 /// overflows `T`, `UNLOADED` for a finite sum below the minimum. `true` if the law applies
 /// (then only joint rates or a reference near `MAX` can still overflow).
-fn expected_status<T: Real>(v: &[f64; POSITIONS], min_force: T) -> (Status, bool) {
+fn expected_status<T: Real>(v: &[f64; POSITIONS], min_force: T, estimator: bool) -> (Status, bool) {
     let t: [T; POSITIONS] = v.map(T::lit);
     let mut s = Status::OK;
     if !t[0..4].iter().all(|x| x.is_finite()) {
@@ -70,7 +75,11 @@ fn expected_status<T: Real>(v: &[f64; POSITIONS], min_force: T) -> (Status, bool
     if !t[8].is_finite() {
         s.insert(Status::INVALID_REFERENCE);
     }
-    (s, s.is_ok())
+    let law = s.is_ok();
+    if estimator && !t[9..11].iter().all(|x| x.is_finite()) {
+        s.insert(Status::INVALID_TORQUE);
+    }
+    (s, law)
 }
 
 fn all_finite<T: Real>(o: &TickOutput<T>) -> bool {
@@ -86,14 +95,14 @@ fn check_one<T: Real>(ctl: &mut MomentumController<T, 2>, v: &[f64; POSITIONS], 
         "{what}: torque {:?}",
         out.ankle_torque
     );
-    let (expected, law) = expected_status(v, cfg.min_normal_force);
+    let (expected, law) = expected_status(v, cfg.min_normal_force, cfg.estimator.is_some());
     let mut got = out.status;
     got.remove(Status::CLAMPED | Status::SATURATED);
     if law {
-        // Only huge angles (their sum), rates or references can still overflow: in K_Psi,
-        // F_T or the law.
+        // Only huge angles (their sum), rates, references or torques can still overflow: in
+        // K_Psi, F_T, the estimator or the law.
         let huge = |i: usize| T::lit(v[i]).abs() >= T::lit(1e30);
-        if ![0, 1, 2, 3, 8].into_iter().any(huge) {
+        if ![0, 1, 2, 3, 8, 9, 10].into_iter().any(huge) {
             assert!(!got.contains(Status::OVERFLOW), "{what}: {:?}", out.status);
         }
         got.remove(Status::OVERFLOW);
@@ -118,7 +127,17 @@ fn check_one<T: Real>(ctl: &mut MomentumController<T, 2>, v: &[f64; POSITIONS], 
 
 fn every_single_and_pair_of_bad_values<T: Real>() {
     let chain: Chain<T, 2> = leg::<T>();
-    let mut ctl = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
+    enumerate_bad_values(ControllerConfig::for_chain(&chain));
+}
+
+fn every_single_and_pair_of_bad_values_with_the_additions<T: Real>() {
+    let chain: Chain<T, 2> = leg::<T>();
+    enumerate_bad_values(ControllerConfig::for_chain(&chain).with_additions());
+}
+
+fn enumerate_bad_values<T: Real>(config: ControllerConfig<T>) {
+    let chain: Chain<T, 2> = leg::<T>();
+    let mut ctl = MomentumController::new(chain, config).unwrap();
     let base = nominal();
     let mut cases = 0;
     for i in 0..POSITIONS {
@@ -358,6 +377,7 @@ fn bad_configuration_is_refused<T: Real>() {
 
 for_f32_f64!(
     every_single_and_pair_of_bad_values,
+    every_single_and_pair_of_bad_values_with_the_additions,
     recovers_after_bad_ticks,
     invalid_encoders_restart_the_derivative,
     filter_state_moves_between_controllers,

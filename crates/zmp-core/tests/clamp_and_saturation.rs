@@ -59,12 +59,16 @@ fn fixed_point<T: Real>(case: &Case) -> (TickOutput<T>, T, ControllerConfig<T>) 
         ctl.set_filter_state(FilterState {
             previous_momentum: Some(momentum_x - reading.reaction.tangential * config.dt),
             tangential_force: T::zero(),
+            joint_estimate: None,
+            observer_previous: None,
+            disturbance: T::zero(),
         });
         let out = ctl.tick(&TickInput {
             q: rig.q,
             qd: rig.qd,
             corner_forces: reading.corner_forces,
             k_ref: T::lit(case.k_ref),
+            torques: rig.tau,
         });
         (out, reading.zmp.expect("the foot is loaded"))
     };

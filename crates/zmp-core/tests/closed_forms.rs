@@ -43,6 +43,7 @@ fn leg_at_rest_zmp_cop_com<T: Real>() {
             qd: joints.qd,
             corner_forces: forces,
             k_ref: T::zero(),
+            torques: [T::zero(); 2],
         };
         let out = ctl.tick(&input);
         assert!(out.status.is_ok(), "{:?}", out.status);

@@ -80,6 +80,7 @@ fn run(
             qd,
             corner_forces: forces,
             k_ref,
+            torques: rig.tau,
         });
         assert!(out.status.law_applied(), "t = {t}: {:?}", out.status);
         if out.status.contains(zmp_core::Status::CLAMPED) {

@@ -66,12 +66,19 @@ proptest! {
         let forces = cop::corner_forces_for(&c64.foot, weight, cop_x, 0.0);
         let mut a = MomentumController::new(c64, ControllerConfig::for_chain(&c64)).unwrap();
         let mut b = MomentumController::new(c32, ControllerConfig::for_chain(&c32)).unwrap();
-        let o64 = a.tick(&TickInput { q, qd, corner_forces: forces, k_ref });
+        let o64 = a.tick(&TickInput {
+            q,
+            qd,
+            corner_forces: forces,
+            k_ref,
+            torques: [0.0; 2],
+        });
         let o32 = b.tick(&TickInput {
             q: q.map(|x| x as f32),
             qd: qd.map(|x| x as f32),
             corner_forces: forces.map(|x| x as f32),
             k_ref: k_ref as f32,
+            torques: [0.0; 2],
         });
         prop_assert_eq!(o64.status, o32.status);
         assert_close(f64::from(o32.momentum), o64.momentum, 1e-4, 0.01, "K estimate");
@@ -148,7 +155,13 @@ proptest! {
         let mut cfg = ControllerConfig::for_chain(&c);
         cfg.gain = gain;
         let mut ctl = MomentumController::new(c, cfg).unwrap();
-        let out = ctl.tick(&TickInput { q, qd, corner_forces: forces, k_ref });
+        let out = ctl.tick(&TickInput {
+            q,
+            qd,
+            corner_forces: forces,
+            k_ref,
+            torques: [0.0; 2],
+        });
         prop_assume!(out.status.law_applied());
         prop_assert!(out.ankle_torque.abs() <= cfg.torque_limit);
         let (lo, hi) = (c.foot.sole.heel + cfg.sole_margin, c.foot.sole.toe - cfg.sole_margin);

@@ -88,6 +88,12 @@ fn settings_round_trip_and_tangential_force_is_tagged() {
         torque_limit: Some(1.5),
         min_normal_force: 1.0,
         tangential_force: TangentialForce::Zero,
+        posture: Some(zmp_core::PostureConfig {
+            x_ref: 0.01,
+            rate: None,
+        }),
+        estimator: Some(zmp_core::EstimatorConfig::default()),
+        observer: None,
     };
     let v = to_value(settings).unwrap();
     assert_eq!(v["tangential_force"], json!({"kind": "zero"}));
@@ -141,7 +147,7 @@ fn resolve_gives_the_defaults_of_for_chain() {
 
 #[test]
 fn config_filter_state_and_status_round_trip() {
-    let mut cfg = ControllerConfig::for_chain(&DESKTOP_LEG);
+    let mut cfg = ControllerConfig::for_chain(&DESKTOP_LEG).with_additions();
     cfg.calibration.gain = [1.0, 1.1, 0.9, 1.05];
     cfg.calibration.offset = [0.01, -0.02, 0.0, 0.3];
     let back: ControllerConfig<f64> = from_str(&to_string(&cfg).unwrap()).unwrap();
@@ -153,11 +159,13 @@ fn config_filter_state_and_status_round_trip() {
         qd: [0.2, 0.3],
         corner_forces: [2.0, 2.1, 2.5, 2.4],
         k_ref: 0.0,
+        torques: [0.0; 2],
     });
     let state = ctl.filter_state();
-    let back: FilterState<f64> = from_str(&to_string(&state).unwrap()).unwrap();
+    assert!(state.joint_estimate.is_some() && state.observer_previous.is_some());
+    let back: FilterState<f64, 2> = from_str(&to_string(&state).unwrap()).unwrap();
     assert_eq!(back, state);
-    let fresh: FilterState<f64> =
+    let fresh: FilterState<f64, 2> =
         from_str(r#"{"previous_momentum": null, "tangential_force": 0.0}"#).unwrap();
     assert_eq!(fresh.previous_momentum, None);
 
@@ -168,7 +176,8 @@ fn config_filter_state_and_status_round_trip() {
     let both = Status::CLAMPED | Status::SATURATED;
     assert_eq!(to_value(both).unwrap(), json!(3));
     assert_eq!(from_str::<Status>("3").unwrap(), both);
-    assert!(from_str::<Status>("128").is_err());
+    assert_eq!(from_str::<Status>("128").unwrap(), Status::INVALID_TORQUE);
+    assert!(from_str::<Status>("256").is_err());
 }
 
 #[test]
@@ -194,4 +203,22 @@ fn settings_read_from_toml_as_a_scenario_writes_them() {
     let back: ControllerSettings<f64> = toml::from_str(&toml::to_string(&s).unwrap()).unwrap();
     assert_eq!(back, s);
     assert!(toml::from_str::<ControllerSettings<f64>>("tangential_cutoff = 30.0").is_err());
+}
+
+/// The additions are tables of their own in TOML: an empty one turns an addition on at its
+/// defaults, a missing one leaves it off, an unknown key is an error, and `kind = "model"`
+/// is the estimator's F_T.
+#[test]
+fn additions_are_tables_with_defaults() {
+    let s: ControllerSettings<f64> = toml::from_str(
+        "gain = 5.0\ntangential_force = { kind = \"model\" }\n[posture]\n[estimator]\nangle_noise = 2e-5\n",
+    )
+    .unwrap();
+    assert_eq!(s.posture, Some(zmp_core::PostureConfig::default()));
+    assert_eq!(s.estimator.unwrap().angle_noise, 2e-5);
+    assert_eq!(s.estimator.unwrap().acceleration_noise, 1.0);
+    assert_eq!(s.observer, None);
+    assert_eq!(s.tangential_force, TangentialForce::Model);
+    assert!(toml::from_str::<ControllerSettings<f64>>("[observer]\nrat = 3.0\n").is_err());
+    assert!(from_str::<TangentialForce<f64>>(r#"{"kind": "model", "cutoff": 3.0}"#).is_err());
 }

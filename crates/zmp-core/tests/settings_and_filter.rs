@@ -16,6 +16,7 @@ fn input<T: Real>(qd0: f64) -> TickInput<T, 2> {
         qd: [T::lit(qd0), T::lit(-0.3)],
         corner_forces: [T::lit(3.0), T::lit(3.0), T::lit(2.0), T::lit(2.0)],
         k_ref: T::zero(),
+        torques: [T::zero(); 2],
     }
 }
 
@@ -39,6 +40,12 @@ fn settings_resolve_and_come_back<T: Real>() {
         torque_limit: Some(T::lit(1.5)),
         min_normal_force: T::lit(0.8),
         tangential_force: TangentialForce::Zero,
+        posture: Some(zmp_core::PostureConfig {
+            x_ref: T::lit(0.01),
+            rate: Some(T::lit(2.0)),
+        }),
+        estimator: None,
+        observer: Some(zmp_core::ObserverConfig { rate: None }),
     };
     let config = given.resolve(&chain.foot, dt, cal, T::lit(3.0));
     assert_eq!(
@@ -57,6 +64,10 @@ fn config_errors_have_distinct_messages<T: Real>() {
         ConfigError::SoleMargin,
         ConfigError::TorqueLimit,
         ConfigError::MinNormalForce,
+        ConfigError::Posture,
+        ConfigError::Estimator,
+        ConfigError::Observer,
+        ConfigError::ModelNeedsEstimator,
         ConfigError::Dt,
         ConfigError::Cutoff,
         ConfigError::Calibration,
@@ -202,6 +213,9 @@ fn the_filter_is_kept_reset_or_restored_as_documented<T: Real>() {
     poisoned.set_filter_state(FilterState {
         previous_momentum: Some(T::lit(f64::NAN)),
         tangential_force: T::one(),
+        joint_estimate: None,
+        observer_previous: None,
+        disturbance: T::zero(),
     });
     assert_eq!(poisoned.filter_state(), fresh.filter_state());
     // The new rate is in force: P_x's difference is divided by the new dt.

@@ -250,15 +250,19 @@ fn run<const N: usize>(chain: Chain<f64, N>, input: &Value) -> Value {
                     );
                     let ticks: Vec<Value> = (0..q.len())
                     .map(|i| {
+                        let torques = ctl["torques"].get(i).map_or([0.0; N], |t| arr(&nums(t)));
                         let t = c.tick(&TickInput {
                             q: arr(&q[i]), qd: arr(&qd[i]), corner_forces: arr(&f[i]), k_ref: k[i],
+                            torques,
                         });
                         json!({
                             "ankle_torque": t.ankle_torque, "momentum": t.momentum,
                             "delta_prime_law": t.delta_prime_law, "delta_prime": t.delta_prime,
                             "zmp_command": t.zmp_command, "cop_x": t.cop_x, "cop_y": t.cop_y,
                             "normal_force": t.normal_force, "tangential_force": t.tangential_force,
-                            "gravity_moment": t.gravity_moment, "status": t.status.bits(),
+                            "gravity_moment": t.gravity_moment,
+                            "momentum_reference": t.momentum_reference,
+                            "disturbance": t.disturbance, "status": t.status.bits(),
                         })
                     })
                     .collect();

@@ -19,6 +19,7 @@ fn tick<const N: usize>(
     q: &Rows,
     qd: &Rows,
     f: &Rows,
+    torques: &Rows,
     k_ref: f64,
     i: usize,
 ) -> TickOutput<f64> {
@@ -27,6 +28,7 @@ fn tick<const N: usize>(
         qd: qd.arr(i),
         corner_forces: f.arr(i),
         k_ref,
+        torques: torques.arr(i),
     })
 }
 
@@ -44,6 +46,8 @@ fn flag_names(bits: u8) -> Vec<&'static str> {
 /// - `zmp_command`: the ZMP on the ground the commanded torque produces, m.
 /// - `cop_x`, `cop_y`: the measured centre of pressure, m; `normal_force` F_N, N.
 /// - `tangential_force`: the estimated F_T, N; `gravity_moment`: g sum m_i x_i, N m.
+/// - `momentum_reference`: the K_ref the law followed (with the posture loop's term), N m s;
+///   `disturbance`: the observer's estimate of the unmodelled moment, N m.
 /// - `status`: the status bits (`zmp.Status`); `flags`: their names; `law_applied`.
 #[pyclass(frozen, module = "zmp", get_all, eq)]
 #[derive(Clone, Debug, PartialEq)]
@@ -68,6 +72,10 @@ pub struct StepResult {
     tangential_force: f64,
     /// Gravity moment g sum_i m_i x_i, N m (eq. 12).
     gravity_moment: f64,
+    /// The momentum reference the law followed (K_ref plus the posture term), N m s.
+    momentum_reference: f64,
+    /// The disturbance observer's estimate of the unmodelled moment, N m.
+    disturbance: f64,
     /// The status bits (`zmp.Status`).
     status: u8,
 }
@@ -85,16 +93,18 @@ impl From<TickOutput<f64>> for StepResult {
             normal_force: o.normal_force,
             tangential_force: o.tangential_force,
             gravity_moment: o.gravity_moment,
+            momentum_reference: o.momentum_reference,
+            disturbance: o.disturbance,
             status: o.status.bits(),
         }
     }
 }
 
 /// The numeric outputs' names, zmp-core's order.
-const FIELDS: [&str; 10] = TickOutput::<f64>::NAMES;
+const FIELDS: [&str; 12] = TickOutput::<f64>::NAMES;
 
 impl StepResult {
-    fn values(&self) -> [f64; 10] {
+    fn values(&self) -> [f64; 12] {
         [
             self.ankle_torque,
             self.momentum,
@@ -106,6 +116,8 @@ impl StepResult {
             self.normal_force,
             self.tangential_force,
             self.gravity_moment,
+            self.momentum_reference,
+            self.disturbance,
         ]
     }
 }
@@ -125,6 +137,8 @@ impl StepResult {
         normal_force: f64,
         tangential_force: f64,
         gravity_moment: f64,
+        momentum_reference: f64,
+        disturbance: f64,
         status: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         errors::guard(|| {
@@ -140,6 +154,8 @@ impl StepResult {
                 normal_force,
                 tangential_force,
                 gravity_moment,
+                momentum_reference,
+                disturbance,
                 status: Status::from_bits(status).bits(),
             })
         })
@@ -213,11 +229,16 @@ impl StepResult {
 /// - tangential_force: "momentum_derivative" (F_T = dP_x/dt, low-pass at ft_cutoff Hz) or
 ///   "zero" (quasi-static F_T = 0);
 /// - calibration_gain (N per raw unit, each finite and > 0) and calibration_offset (raw units,
-///   finite), 4 each: the corner cells' f_k = gain_k (raw_k - offset_k).
+///   finite), 4 each: the corner cells' f_k = gain_k (raw_k - offset_k);
+/// - the additions to the paper's law, each a dict (`{}` for its defaults) or None (off):
+///   posture (`x_ref` m, `rate` 1/s: K_ref from the lean), estimator (`angle_noise` rad,
+///   `acceleration_noise` rad/s²: the joint state from the dynamics, which then needs the
+///   `torques` of `step`/`run`), observer (`rate` 1/s: the disturbance observer);
+///   tangential_force="model" takes F_T from the estimator's dynamics.
 ///
 /// A refused configuration raises `zmp.ConfigError`, naming the keyword (a refused model
 /// `zmp.ModelError`).
-/// Pickling keeps the leg, the configuration and the F_T filter state: an unpickled
+/// Pickling keeps the leg, the configuration and every filter's state: an unpickled
 /// controller ticks on exactly as the original.
 ///
 /// One controller may be used from several threads: each `step`, `run` or `reset` runs whole,
@@ -247,6 +268,9 @@ struct Keywords {
     ft_cutoff: Option<f64>,
     calibration_gain: Option<[f64; 4]>,
     calibration_offset: Option<[f64; 4]>,
+    posture: Option<zmp_core::PostureConfig<f64>>,
+    estimator: Option<zmp_core::EstimatorConfig<f64>>,
+    observer: Option<zmp_core::ObserverConfig<f64>>,
 }
 
 /// `tangential_force="momentum_derivative"` or `"zero"`.
@@ -255,6 +279,7 @@ struct Keywords {
 enum Source {
     MomentumDerivative,
     Zero,
+    Model,
 }
 
 /// The configuration of the keywords `kw` for `chain`: zmp-core's settings with their
@@ -270,6 +295,13 @@ fn parse_config(chain: &AnyChain<f64>, kw: &Bound<'_, PyDict>) -> PyResult<Contr
             ));
         }
         (Some(Source::Zero), None) => TangentialForce::Zero,
+        (Some(Source::Model), Some(_)) => {
+            return Err(errors::err(
+                Kind::Config,
+                "ft_cutoff is only used with tangential_force=\"momentum_derivative\"",
+            ));
+        }
+        (Some(Source::Model), None) => TangentialForce::Model,
         (_, Some(cutoff)) => TangentialForce::MomentumDerivative { cutoff },
         (_, None) => TangentialForce::default(),
     };
@@ -280,6 +312,9 @@ fn parse_config(chain: &AnyChain<f64>, kw: &Bound<'_, PyDict>) -> PyResult<Contr
         torque_limit: kw.torque_limit,
         min_normal_force: kw.min_normal_force.unwrap_or(defaults.min_normal_force),
         tangential_force,
+        posture: kw.posture,
+        estimator: kw.estimator,
+        observer: kw.observer,
     };
     let identity = Calibration::identity();
     if let Some(gains) = kw.calibration_gain {
@@ -331,6 +366,15 @@ impl MomentumController {
     fn n(&self) -> usize {
         self.leg.get().chain.n()
     }
+
+    /// The `torques` argument as rows of n (zeros when not given).
+    fn torques(&self, torques: Option<&Bound<'_, PyAny>>) -> PyResult<Rows> {
+        let n = self.n();
+        match torques {
+            Some(t) if !t.is_none() => rows(t, Width::Vector(n), "torques"),
+            _ => Ok(Rows::single(&vec![0.0; n], "torques")),
+        }
+    }
 }
 
 #[pymethods]
@@ -350,22 +394,18 @@ impl MomentumController {
         errors::guard(|| Self::build(leg, config))
     }
 
-    /// Unpickling: the controller of `from_config` with the F_T filter state restored
-    /// (`previous`: P_x of the last tick, kg m/s, or None; `value`: the filtered F_T, N).
+    /// Unpickling: the controller of `from_config` with its filter state restored (`state`:
+    /// zmp-core's `FilterState` as a dict, the joint estimate padded to 6 joints).
     #[staticmethod]
     fn _from_state(
         py: Python<'_>,
         leg: Py<Leg>,
         config: &Bound<'_, PyDict>,
-        previous: Option<f64>,
-        value: f64,
+        state: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         errors::guard(|| {
             let this = Self::build(leg, config)?;
-            let state = zmp_core::FilterState {
-                previous_momentum: previous,
-                tangential_force: value,
-            };
+            let state = errors::from_python(state, Kind::Input, "filter state")?;
             this.lock(py)?.set_filter_state(state);
             Ok(this)
         })
@@ -391,6 +431,7 @@ impl MomentumController {
             d.set_item("dt", c.dt)?;
             match c.tangential_force {
                 TangentialForce::Zero => d.set_item("tangential_force", "zero")?,
+                TangentialForce::Model => d.set_item("tangential_force", "model")?,
                 TangentialForce::MomentumDerivative { cutoff } => {
                     d.set_item("tangential_force", "momentum_derivative")?;
                     d.set_item("ft_cutoff", cutoff)?;
@@ -398,6 +439,9 @@ impl MomentumController {
             }
             d.set_item("calibration_gain", c.calibration.gain.to_vec())?;
             d.set_item("calibration_offset", c.calibration.offset.to_vec())?;
+            d.set_item("posture", pythonize::pythonize(py, &c.posture)?)?;
+            d.set_item("estimator", pythonize::pythonize(py, &c.estimator)?)?;
+            d.set_item("observer", pythonize::pythonize(py, &c.observer)?)?;
             Ok(d)
         })
     }
@@ -412,9 +456,11 @@ impl MomentumController {
 
     /// One control tick (paper eq. 14). q (rad) and qd (rad/s): the n encoder angles and
     /// rates; corner_forces: the 4 raw corner cell readings (calibrated by the
-    /// configuration, N); k_ref: the momentum reference K_ref, N m s. NaN or inf inputs are
-    /// allowed and give the safe zero torque with `invalid_*` flags. Returns a `StepResult`.
-    #[pyo3(signature = (q, qd, corner_forces, k_ref = 0.0))]
+    /// configuration, N); k_ref: the momentum reference K_ref, N m s; torques (N m, (n,),
+    /// default zeros): the joint torques commanded over the last hold, read by the estimator.
+    /// NaN or inf inputs are allowed and give the safe zero torque with `invalid_*` flags.
+    /// Returns a `StepResult`.
+    #[pyo3(signature = (q, qd, corner_forces, k_ref = 0.0, torques = None))]
     fn step(
         &self,
         py: Python<'_>,
@@ -422,27 +468,31 @@ impl MomentumController {
         qd: &Bound<'_, PyAny>,
         corner_forces: &Bound<'_, PyAny>,
         k_ref: f64,
+        torques: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<StepResult> {
         errors::guard(|| {
             let n = self.n();
             let q = rows(q, Width::Vector(n), "q")?;
             let qd = rows(qd, Width::Vector(n), "qd")?;
             let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
-            if broadcast(&[&q, &qd, &f])?.is_some() {
+            let tau = self.torques(torques)?;
+            if broadcast(&[&q, &qd, &f, &tau])?.is_some() {
                 return Err(errors::input(
                     "step() takes one tick: q, qd of shape (n,) and corner_forces of shape (4,); use run() for a trajectory",
                 ));
             }
-            let out = any_n!(&mut *self.lock(py)?, c => tick(c, &q, &qd, &f, k_ref, 0));
+            let out = any_n!(&mut *self.lock(py)?, c => tick(c, &q, &qd, &f, &tau, k_ref, 0));
             Ok(out.into())
         })
     }
 
     /// Runs the controller tick by tick over a trajectory of sensor readings, in Rust (the
     /// GIL released for long runs), continuing from the current state. q (rad), qd (rad/s):
-    /// (T, n); corner_forces (N): (T, 4); k_ref (N m s): a float or (T,). Returns a dict of
-    /// (T,) float arrays named as the `StepResult` fields, `status` as uint8.
-    #[pyo3(signature = (q, qd, corner_forces, k_ref = None))]
+    /// (T, n); corner_forces (N): (T, 4); k_ref (N m s): a float or (T,); torques (N m):
+    /// (n,) or (T, n), the torques commanded over the hold before each tick (default zeros).
+    /// Returns a dict of (T,) float arrays named as the `StepResult` fields, `status` as
+    /// uint8.
+    #[pyo3(signature = (q, qd, corner_forces, k_ref = None, torques = None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
@@ -450,6 +500,7 @@ impl MomentumController {
         qd: &Bound<'py, PyAny>,
         corner_forces: &Bound<'py, PyAny>,
         k_ref: Option<&Bound<'py, PyAny>>,
+        torques: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         errors::guard(|| {
             let n = self.n();
@@ -460,7 +511,8 @@ impl MomentumController {
                 Some(k) if !k.is_none() => rows(k, Width::Scalar, "k_ref")?,
                 _ => Rows::single(&[0.0], "k_ref"),
             };
-            let t = match broadcast(&[&q, &qd, &f, &k])? {
+            let tau = self.torques(torques)?;
+            let t = match broadcast(&[&q, &qd, &f, &k, &tau])? {
                 Some(t) if q.batch.is_some() && qd.batch.is_some() && f.batch.is_some() => t,
                 _ => {
                     return Err(errors::input(
@@ -485,7 +537,7 @@ impl MomentumController {
                     .zip(rows.chunks_exact_mut(FIELDS.len()))
                     .zip(bits.iter_mut())
                 {
-                    let o = any_n!(&mut ctl, c => tick(c, &q, &qd, &f, k.scalar(i), i));
+                    let o = any_n!(&mut ctl, c => tick(c, &q, &qd, &f, &tau, k.scalar(i), i));
                     chunk.copy_from_slice(&o.values());
                     *s = o.status.bits();
                 }
@@ -515,8 +567,7 @@ impl MomentumController {
                 [
                     this.leg.clone_ref(py).into_any().into_bound(py),
                     this.config(py)?.into_any(),
-                    state.previous_momentum.into_pyobject(py)?.into_any(),
-                    state.tangential_force.into_pyobject(py)?.into_any(),
+                    pythonize::pythonize(py, &state)?,
                 ],
             )?;
             Ok((ctor, args))

@@ -18,6 +18,7 @@ pub const SCENARIOS: &[Asset] = &[
     zmp_sim::embed!("../builtin/scenarios", "momentum-step", "toml"),
     zmp_sim::embed!("../builtin/scenarios", "stiff-ankle-baseline", "toml"),
     zmp_sim::embed!("../builtin/scenarios", "leg3-swing", "toml"),
+    zmp_sim::embed!("../builtin/scenarios", "long-stand", "toml"),
 ];
 
 /// The scenario `zmp run` runs without an argument.

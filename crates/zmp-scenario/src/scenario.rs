@@ -91,6 +91,43 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<PathBuf>) -> Result<Load
 }
 
 impl Loaded {
+    /// The same scenario with the other controller, for a side-by-side comparison: the
+    /// paper's pure law (eq. 14) if the scenario turns on any addition, otherwise the law
+    /// with the estimator (and `F_T` from its model) and the disturbance observer, plus the
+    /// posture loop when `K_ref` is constant (a posture loop holds the lean, so it would fight
+    /// a scheduled change of `K`). Returns the counterpart and its label.
+    pub fn counterpart(&self) -> (Self, &'static str) {
+        let mut scenario = self.scenario.clone();
+        let sim = &mut scenario.sim;
+        let label = if sim.controller.is_paper_law() {
+            let constant = matches!(sim.k_ref, zmp_sim::Waveform::Constant { .. });
+            let posture = sim.controller.posture;
+            sim.controller = sim.controller.with_additions();
+            if !constant {
+                sim.controller.posture = posture;
+            }
+            "with the additions"
+        } else {
+            sim.controller = sim.controller.paper_law();
+            "paper's law"
+        };
+        let counterpart = Self {
+            scenario,
+            text: String::new(),
+            base_dir: self.base_dir.clone(),
+            origin: self.origin.clone(),
+            has_source: false,
+        };
+        let text = toml::to_string(&counterpart.scenario).unwrap_or_default();
+        (
+            Self {
+                text,
+                ..counterpart
+            },
+            label,
+        )
+    }
+
     /// A scenario built in memory (e.g. converted from a Python dict): errors name keys,
     /// not lines.
     pub fn from_scenario(scenario: Scenario, origin: &str, base_dir: Option<PathBuf>) -> Self {

@@ -26,6 +26,16 @@ pub struct Summary {
     pub gain: f64,
     /// Exponential rate fitted to `K` after the last `K_ref` step, 1/s.
     pub fitted_rate: Option<f64>,
+    /// Overshoot of `K_true` past the last `K_ref` step, as a fraction of the step (0 if it
+    /// never passed it).
+    pub overshoot: Option<f64>,
+    /// RMS of the tick-to-tick change of the ankle torque command over loaded ticks, N m:
+    /// the chatter that sensor noise puts into the command.
+    pub torque_jitter: Option<f64>,
+    /// RMS of the controller's `K` estimate minus the true `K`, N m s.
+    pub rms_k_estimate_error: f64,
+    /// `max |K_true|` over the run, N m s.
+    pub max_abs_k: f64,
     /// Smallest distance of the true CoP to the heel or toe edge over the loaded ticks, m
     /// (negative: outside).
     pub min_edge_distance: Option<f64>,
@@ -74,6 +84,10 @@ pub struct Accumulator {
     lag: Lag,
     fit: Option<Fit>,
     last_reference: Option<f64>,
+    jitter: Mean,
+    last_torque: Option<f64>,
+    k_estimate_error: Mean,
+    max_abs_k: f64,
 }
 
 /// The most ticks after the last `K_ref` step the rate fit keeps (16 B each: 1 MiB).
@@ -178,6 +192,10 @@ struct Fit {
     after: Vec<(f64, f64)>,
     /// The last fifth of the ticks from the step to the planned end.
     tail: Tail,
+    /// The step `K_ref(after) - K_ref(before)`, N m s.
+    step: f64,
+    /// The largest `(K - K_ref) sign(step)` since the step, N m s.
+    past: f64,
 }
 
 impl Fit {
@@ -231,6 +249,10 @@ impl Accumulator {
             lag: Lag::new(dt),
             fit: None,
             last_reference: None,
+            jitter: Mean::default(),
+            last_torque: None,
+            k_estimate_error: Mean::default(),
+            max_abs_k: 0.0,
         }
     }
 
@@ -256,14 +278,17 @@ impl Accumulator {
             self.saturated += 1;
         }
         self.lag.push(s.zmp_command, s.cop_x);
-        let stepped = self
+        let step = self
             .last_reference
-            .is_some_and(|r| (s.momentum_reference - r).abs() > 1e-12);
+            .map(|r| s.momentum_reference - r)
+            .filter(|d| d.abs() > 1e-12);
         self.last_reference = Some(s.momentum_reference);
-        if stepped {
+        if let Some(step) = step {
             self.fit = Some(Fit {
                 after: Vec::new(),
                 tail: Tail::of(tick, self.planned.max(tick + 1)),
+                step,
+                past: f64::NEG_INFINITY,
             });
         }
         if let Some(fit) = &mut self.fit {
@@ -271,7 +296,20 @@ impl Accumulator {
                 fit.after.push((s.time, k_err));
             }
             fit.tail.push(tick, k_err);
+            fit.past = fit.past.max(k_err * fit.step.signum());
         }
+        let torque = s.ankle().torque_command;
+        if s.status & Status::UNLOADED.bits() == 0 && loaded {
+            if let Some(last) = self.last_torque {
+                self.jitter.push((torque - last).powi(2));
+            }
+            self.last_torque = Some(torque);
+        } else {
+            self.last_torque = None;
+        }
+        self.k_estimate_error
+            .push((s.momentum - s.momentum_true).powi(2));
+        self.max_abs_k = self.max_abs_k.max(s.momentum_true.abs());
     }
 
     /// The summary of the ticks taken, with the run's events (taps and falls).
@@ -298,6 +336,10 @@ impl Accumulator {
             steady_state_error: self.tail.mean.get(),
             gain: self.gain,
             fitted_rate: self.fit.as_ref().and_then(Fit::rate),
+            overshoot: self.fit.as_ref().map(|f| (f.past / f.step.abs()).max(0.0)),
+            torque_jitter: self.jitter.get().map(f64::sqrt),
+            rms_k_estimate_error: self.k_estimate_error.get().map_or(0.0, f64::sqrt),
+            max_abs_k: self.max_abs_k,
             min_edge_distance: self.min_edge_distance,
             peak_ankle_torque: self.peak_ankle_torque,
             saturation_time: self.saturated as f64 * self.dt,
@@ -334,6 +376,29 @@ impl Summary {
             (
                 "fitted rate (k)",
                 format!("{} (k = {} /s)", opt(self.fitted_rate, "/s"), self.gain),
+            ),
+            (
+                "overshoot of the K_ref step",
+                self.overshoot
+                    .map_or("-".into(), |v| format!("{:.2} %", v * 1e2)),
+            ),
+            (
+                "ankle torque jitter (RMS tick to tick)",
+                self.torque_jitter
+                    .map_or("-".into(), |v| format!("{v:.3e} N m")),
+            ),
+            (
+                "K estimate error (RMS)",
+                format!(
+                    "{:.3e} N m s ({:.1} % of max |K| {:.3e})",
+                    self.rms_k_estimate_error,
+                    if self.max_abs_k > 0.0 {
+                        1e2 * self.rms_k_estimate_error / self.max_abs_k
+                    } else {
+                        0.0
+                    },
+                    self.max_abs_k
+                ),
             ),
             (
                 "min ZMP distance to sole edge",

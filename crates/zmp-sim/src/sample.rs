@@ -78,8 +78,12 @@ pub struct Sample {
     pub momentum: f64,
     /// True `K_Psi` from the body states (foot included), about `Psi` fixed to the foot.
     pub momentum_true: f64,
-    /// The reference `K_ref`.
+    /// The reference `K_ref` (the scenario's schedule).
     pub momentum_reference: f64,
+    /// The reference the law followed: `K_ref` plus the posture loop's term, if on.
+    pub law_reference: f64,
+    /// The disturbance observer's estimate of the unmodelled moment, N m (0 if off).
+    pub disturbance: f64,
     /// True COM x relative to the ankle.
     pub com_x_true: f64,
     /// True COM z relative to the ankle.

@@ -34,13 +34,14 @@ const ABS_TOL: f32 = 1e-6;
 /// Relative part of the tolerance (about 84 ulp at unit magnitude).
 const REL_TOL: f32 = 1e-5;
 
-fn input(row: &[u32; 9]) -> TickInput<f32, 2> {
+fn input(row: &[u32; 11]) -> TickInput<f32, 2> {
     let f = |i: usize| f32::from_bits(row[i]);
     TickInput {
         q: [f(0), f(1)],
         qd: [f(2), f(3)],
         corner_forces: [f(4), f(5), f(6), f(7)],
         k_ref: f(8),
+        torques: [f(9), f(10)],
     }
 }
 
@@ -51,9 +52,11 @@ fn tick(ctl: &mut MomentumController<f32, 2>, input: &TickInput<f32, 2>) -> Tick
 }
 
 fn controller() -> MomentumController<f32, 2> {
-    match MomentumController::new(vectors::LEG, ControllerConfig::for_chain(&vectors::LEG)) {
+    // The paper's law with every addition on: posture loop, estimator, observer.
+    let config = ControllerConfig::for_chain(&vectors::LEG).with_additions();
+    match MomentumController::new(vectors::LEG, config) {
         Ok(c) => c,
-        Err(_) => fail("the leg model or the default configuration was refused"),
+        Err(_) => fail("the leg model or the configuration was refused"),
     }
 }
 
@@ -112,7 +115,7 @@ fn main() -> ! {
     );
 
     hprintln!(
-        "controller state: {} bytes (model, configuration, filter)",
+        "controller state: {} bytes (model, configuration, filters of the posture loop, estimator, observer)",
         core::mem::size_of::<MomentumController<f32, 2>>()
     );
 
@@ -178,8 +181,9 @@ fn main() -> ! {
         }
     }
     hprintln!(
-        "compared {} ticks x 10 outputs: {} bit-exact, worst {} ulp, tolerance {}",
+        "compared {} ticks x {} outputs: {} bit-exact, worst {} ulp, tolerance {}",
         vectors::TICKS,
+        TickOutput::<f32>::NAMES.len(),
         exact,
         worst_ulp,
         "1e-6 + 1e-5 |host|"

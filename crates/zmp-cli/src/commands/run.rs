@@ -137,7 +137,30 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             plots::write_all(&series, tmp)
         })?;
     }
-    print_outcome(&loaded, &outcome, &log, &plot_files, args.json);
+    let compared = if args.compare && !outcome.interrupted {
+        let (other, label) = loaded.counterpart();
+        let mut quiet = Progress {
+            bar: ProgressBar::hidden(),
+            stop: Arc::clone(&progress.stop),
+            plot: None,
+        };
+        let options = Options {
+            seed: args.seed,
+            mcap: None,
+            max_steps: args.max_steps,
+        };
+        Some((label, zmp_scenario::run(&other, &options, &mut quiet)?))
+    } else {
+        None
+    };
+    print_outcome(
+        &loaded,
+        &outcome,
+        &log,
+        &plot_files,
+        args.json,
+        compared.as_ref(),
+    );
     if kept_beside {
         return Err(Failure::Runtime(format!(
             "interrupted: {} holds the run up to the stop, finished and indexed (the earlier \
@@ -159,7 +182,14 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-fn print_outcome(loaded: &Loaded, o: &Outcome, mcap: &Path, plots: &[PathBuf], json: bool) {
+fn print_outcome(
+    loaded: &Loaded,
+    o: &Outcome,
+    mcap: &Path,
+    plots: &[PathBuf],
+    json: bool,
+    compared: Option<&(&str, Outcome)>,
+) {
     if json {
         let v = serde_json::json!({
             "scenario": loaded.scenario.scenario.name,
@@ -168,6 +198,10 @@ fn print_outcome(loaded: &Loaded, o: &Outcome, mcap: &Path, plots: &[PathBuf], j
             "log": mcap,
             "plots": plots,
             "interrupted": o.interrupted,
+            "compare": compared.map(|(label, c)| serde_json::json!({
+                "controller": label,
+                "summary": c.summary,
+            })),
         });
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return;
@@ -176,12 +210,28 @@ fn print_outcome(loaded: &Loaded, o: &Outcome, mcap: &Path, plots: &[PathBuf], j
         "scenario: {} — {}",
         loaded.scenario.scenario.name, loaded.scenario.scenario.description
     );
-    for (label, value) in o.summary.rows() {
-        println!("  {label:<32} {value}");
+    match compared {
+        None => {
+            for (label, value) in o.summary.rows() {
+                println!("  {label:<40} {value}");
+            }
+        }
+        Some((other, c)) => {
+            let this = if loaded.scenario.sim.controller.is_paper_law() {
+                "paper's law"
+            } else {
+                "with the additions"
+            };
+            println!("  {:<40} {this:<34} {other} (--compare)", "");
+            for ((label, value), (_, theirs)) in o.summary.rows().into_iter().zip(c.summary.rows())
+            {
+                println!("  {label:<40} {value:<34} {theirs}");
+            }
+        }
     }
     for v in &o.verdicts {
         println!(
-            "  expect {:<25} {} ({})",
+            "  expect {:<33} {} ({})",
             v.key,
             if v.ok { "ok" } else { "FAILED" },
             v.detail

@@ -211,6 +211,12 @@ signal_table! {
         |s, _| s.momentum_true, "True K_Psi from the body states (foot included)";
     MomentumReference: "/momentum", "reference", "momentum.reference", "N m s", Float, Scalar,
         |s, _| s.momentum_reference, "The reference K_ref";
+    MomentumLawReference: "/momentum", "law_reference", "momentum.law_reference", "N m s",
+        Float, Scalar, |s, _| s.law_reference,
+        "The reference the law followed: K_ref plus the posture loop's term (zmp-core posture)";
+    Disturbance: "/momentum", "disturbance", "momentum.disturbance", "N m", Float, Scalar,
+        |s, _| s.disturbance,
+        "The disturbance observer's estimate of the unmodelled moment (0 without it)";
 
     ComX: "/com", "x", "com.x", "m", Float, Scalar, |s, _| s.com_x_true,
         "True COM x relative to the ankle";

@@ -109,10 +109,15 @@ impl Simulation {
 
         let k_ref = self.config.k_ref.at(t);
         s.momentum_reference = k_ref;
+        // The torques commanded over the hold that ends now (the estimator's model input).
+        let mut torques = [0.0; MAX_LINKS];
+        torques[..dof].copy_from_slice(&self.commands);
         let out = self
             .controller
-            .tick(&q[..dof], &qd[..dof], s.corner_raw, k_ref);
+            .tick(&q[..dof], &qd[..dof], &torques[..dof], s.corner_raw, k_ref);
         s.momentum = out.momentum;
+        s.law_reference = out.momentum_reference;
+        s.disturbance = out.disturbance;
         s.cop_x = out.cop_x;
         s.cop_y = out.cop_y;
         s.normal_force = out.normal_force;

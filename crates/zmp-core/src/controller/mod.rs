@@ -1,0 +1,489 @@
+//! The momentum controller: the ZMP as the actuating signal of a loop on `K_Psi` (Section 4).
+//!
+//! Each tick, from the joint encoders (angles, rates) and the four corner force sensors:
+//!
+//! 1. `K_Psi` (eq. 8) and the gravity moment `G = g sum_i m_i x_i` from the encoders;
+//!    `F_N` and the measured centre of pressure from the corner forces.
+//! 2. The law (eq. 14 with a gain `k` in 1/s, our sign convention):
+//!    `delta'_law = (G + k (K_Psi - K_ref)) / F_N`, so that `dK_Psi/dt = G - F_N delta'`
+//!    (eq. 12) becomes `dK_Psi/dt = k (K_ref - K_Psi)` (eq. 15). Because the torque is held
+//!    for a tick `dt`, `G` is taken at the middle of the hold, `G + g P_x dt / 2`
+//!    (`P_x = sum_i m_i x_dot_i`, the rate at which gravity's moment drifts).
+//! 3. The ZMP this asks for on the ground, `p = delta' + (phi1 - h) F_T / F_N`, is clamped into
+//!    the sole less a margin (a ZMP outside the sole does not exist: the foot would tip), and
+//!    `delta'` recomputed from the clamped `p`.
+//! 4. The ankle torque `tau = m_0 g x_0 - phi1 F_T - F_N delta'` (eq. 6 with `phi1` for `h`),
+//!    saturated at the torque limit.
+//!
+//! ## The tangential force `F_T`
+//! The corner sensors measure only normal forces, but `F_T` enters wherever `phi1 != 0`.
+//! [`TangentialForce::MomentumDerivative`] (the default) estimates it as the time derivative of
+//! the chain's linear momentum `P_x = sum_i m_i x_dot_i` from the encoders (`F_T = dP_x/dt`,
+//! Newton), by differencing at the tick rate through a first-order low-pass filter.
+//! [`TangentialForce::Zero`] takes the quasi-static `F_T = 0`.
+//!
+//! ## Beyond the paper's law (each optional, off by default)
+//! - [`posture`](crate::posture): `K_ref` from the lean, so the leg does not creep.
+//! - [`estimator`](crate::estimator): the joint state from the dynamics and the encoder counts,
+//!   and `F_T` from the model ([`TangentialForce::Model`]), instead of differenced counts.
+//! - [`observer`](crate::observer): the unmodelled moment `d` (friction, the foot's
+//!   compliance) estimated from the momentum balance and cancelled:
+//!   `delta'_law = (G + d^ + k (K_Psi - K_ref)) / F_N`.
+//!
+//! With all three the tick is: estimate `(q, q_dot)`; `K_Psi`, `G`, `P_x`, `F_T` at the
+//! estimate; `K_ref` from the posture loop; `d^` from the observer; the law as above; then the
+//! clamp and saturation as for the paper's law, and the observer records the rate the
+//! commanded torque implies.
+//!
+//! ## Safe output
+//! When the foot is unloaded (`F_N` below the minimum), an input is not finite, or finite but
+//! extreme inputs overflow, the law is not applied: the ankle torque is **zero** (the motor
+//! lets go, so an airborne foot is not spun and a standing foot's ZMP settles under the
+//! ankle), every output is finite, and the status says why. The filter state is kept across
+//! such ticks only while the encoders stay valid.
+//!
+//! Every output is either the honest value or a substituted **zero**, and a zero is
+//! substituted only with a flag that says why:
+//!
+//! | output | zero when |
+//! |---|---|
+//! | `momentum`, `gravity_moment` | `INVALID_JOINT` (a non-finite angle or rate), or `OVERFLOW` if it is not finite from finite encoders (rates near `MAX`, an angle sum beyond `MAX`) |
+//! | `tangential_force` | `INVALID_JOINT`, or `OVERFLOW` if `P_x`, its difference quotient or the filter is not finite (the filter restarts) |
+//! | `normal_force`, `cop_x`, `cop_y` | `INVALID_FORCE` (a non-finite cell reading), or `OVERFLOW` if finite readings overflow in the calibration, in `F_N` or in the moments; `cop_*` also when `UNLOADED` (`normal_force` then is the small measured total) |
+//! | `ankle_torque`, `delta_prime_law`, `delta_prime`, `zmp_command` | the law is not applied (any flag of [`Status::INVALID`] or `UNLOADED`), or `OVERFLOW` if one of them is not finite |
+//! | `momentum_reference` | `INVALID_JOINT` or `INVALID_REFERENCE`, or `OVERFLOW` if the posture term is not finite |
+//! | `disturbance` | no observer, the law not applied (the observer restarts), or `OVERFLOW` if the estimate is not finite (it restarts) |
+//!
+//! A non-finite entry of `torques` sets `INVALID_TORQUE`: the estimator predicts without
+//! the model acceleration that tick (the law is still applied). If the estimate itself is not
+//! finite, it restarts from the encoders (`OVERFLOW`).
+
+mod config;
+mod io;
+mod tangential;
+
+pub use config::{ConfigError, ControllerConfig, ControllerSettings};
+pub use io::{TickInput, TickOutput};
+pub use tangential::TangentialForce;
+
+use config::validate_config;
+use tangential::TangentialEstimate;
+
+use crate::{
+    Chain, CopReading, JointState, Real, Status,
+    ankle::ankle_torque_for_point_p,
+    cop::center_of_pressure,
+    estimator::JointEstimator,
+    forward_kinematics,
+    momentum::{angular_momentum_psi, gravity_moment, linear_momentum},
+    observer::DisturbanceObserver,
+    posture::posture_reference,
+    reaction::GroundReaction,
+};
+
+/// The state the controller carries from tick to tick: the `F_T` filter, the estimator's
+/// joint state and the observer's. Read it with [`MomentumController::filter_state`] and
+/// restore it with [`MomentumController::set_filter_state`] to move a running controller
+/// (e.g. pickling it). The estimator's model (`M`, `b`) is not part of it: it is recomputed
+/// from the joint estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
+pub struct FilterState<T, const N: usize> {
+    /// `P_x` of the previous valid tick, kg m/s (`None` right after power-up or a gap).
+    pub previous_momentum: Option<T>,
+    /// The filtered `F_T`, N.
+    pub tangential_force: T,
+    /// The estimator's `(q^, q_dot^)` (rad, rad/s), if it has started.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub joint_estimate: Option<JointEstimate<T, N>>,
+    /// The observer's last `(K, r)` (N m s, N m), if the last tick applied the law.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub observer_previous: Option<(T, T)>,
+    /// The observer's estimate `d^`, N m.
+    #[cfg_attr(feature = "serde", serde(default = "zero"))]
+    pub disturbance: T,
+}
+
+#[cfg(feature = "serde")]
+fn zero<T: Real>() -> T {
+    T::zero()
+}
+
+/// The estimator's joint state, part of [`FilterState`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
+pub struct JointEstimate<T, const N: usize> {
+    /// Estimated angles, rad.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub q: [T; N],
+    /// Estimated rates, rad/s.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub qd: [T; N],
+}
+
+/// The momentum controller for a chain of `N` links above the foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MomentumController<T, const N: usize> {
+    chain: Chain<T, N>,
+    config: ControllerConfig<T>,
+    inv_dt: T,
+    tangential: TangentialEstimate<T>,
+    estimator: Option<JointEstimator<T, N>>,
+    observer: Option<(DisturbanceObserver<T>, T)>,
+}
+
+fn finite_all<T: Real>(values: &[T]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+/// `value` if finite; otherwise zero, with [`Status::OVERFLOW`] set in `status`.
+fn finite_or_zero<T: Real>(value: T, status: &mut Status) -> T {
+    if value.is_finite() {
+        value
+    } else {
+        status.insert(Status::OVERFLOW);
+        T::zero()
+    }
+}
+
+impl<T: Real, const N: usize> MomentumController<T, N> {
+    /// A controller for `chain` with `config`, both validated.
+    pub fn new(chain: Chain<T, N>, config: ControllerConfig<T>) -> Result<Self, ConfigError> {
+        chain.validate().map_err(ConfigError::Model)?;
+        validate_config(&chain, &config)?;
+        let mut ctl = Self {
+            chain,
+            inv_dt: T::one() / config.dt,
+            tangential: TangentialEstimate::new(config.tangential_force, config.dt),
+            estimator: None,
+            observer: None,
+            config,
+        };
+        ctl.reset();
+        Ok(ctl)
+    }
+
+    /// The model the controller uses.
+    pub fn chain(&self) -> &Chain<T, N> {
+        &self.chain
+    }
+
+    /// The configuration in force.
+    pub fn config(&self) -> &ControllerConfig<T> {
+        &self.config
+    }
+
+    /// Replaces the configuration (gain, phi1, limits, additions...) between ticks. On error
+    /// the old one stays in force. Each filter keeps its state unless its own settings or the
+    /// tick period changed (then it restarts, as after power-up).
+    pub fn set_config(&mut self, config: ControllerConfig<T>) -> Result<(), ConfigError> {
+        validate_config(&self.chain, &config)?;
+        let old = self.config;
+        let dt_changed = config.dt != old.dt;
+        self.inv_dt = T::one() / config.dt;
+        self.config = config;
+        if config.tangential_force != old.tangential_force || dt_changed {
+            self.tangential = TangentialEstimate::new(config.tangential_force, config.dt);
+        }
+        if config.estimator != old.estimator || dt_changed {
+            self.estimator = config.estimator.map(|e| JointEstimator::new(&e, config.dt));
+        }
+        match (config.observer, self.observer.as_mut()) {
+            (Some(o), Some((_, a))) if o == old.observer.unwrap_or(o) && !dt_changed => {
+                *a = o.coefficient(config.gain, config.dt);
+            }
+            (o, _) => self.observer = o.map(|o| self.fresh_observer(&o)),
+        }
+        Ok(())
+    }
+
+    fn fresh_observer(
+        &self,
+        o: &crate::observer::ObserverConfig<T>,
+    ) -> (DisturbanceObserver<T>, T) {
+        (
+            DisturbanceObserver::new(),
+            o.coefficient(self.config.gain, self.config.dt),
+        )
+    }
+
+    /// The state carried between ticks.
+    pub fn filter_state(&self) -> FilterState<T, N> {
+        let observer = self.observer.map(|(o, _)| o);
+        FilterState {
+            previous_momentum: self.tangential.previous,
+            tangential_force: self.tangential.value,
+            joint_estimate: self
+                .estimator
+                .and_then(|e| e.estimate)
+                .map(|(q, qd)| JointEstimate { q, qd }),
+            observer_previous: observer.and_then(|o| o.previous),
+            disturbance: observer.map_or(T::zero(), |o| o.estimate),
+        }
+    }
+
+    /// Restores a state read with [`Self::filter_state`]. A non-finite value resets every
+    /// filter instead, as after power-up; the parts of the state for an addition that is off
+    /// are ignored.
+    pub fn set_filter_state(&mut self, state: FilterState<T, N>) {
+        let estimate_finite = state
+            .joint_estimate
+            .is_none_or(|e| finite_all(&e.q) && finite_all(&e.qd));
+        let finite = state.tangential_force.is_finite()
+            && state.previous_momentum.is_none_or(|p| p.is_finite())
+            && estimate_finite
+            && state
+                .observer_previous
+                .is_none_or(|(k, r)| k.is_finite() && r.is_finite())
+            && state.disturbance.is_finite();
+        self.reset();
+        if !finite {
+            return;
+        }
+        self.tangential.previous = state.previous_momentum;
+        self.tangential.value = state.tangential_force;
+        if let (Some(e), Some(JointEstimate { q, qd })) =
+            (self.estimator.as_mut(), state.joint_estimate)
+        {
+            let kinematics =
+                forward_kinematics(&self.chain, &JointState::at_rest(q).with_rates(qd));
+            e.estimate = Some((q, qd));
+            e.set_model(&self.chain, &kinematics);
+        }
+        if let Some((o, _)) = self.observer.as_mut() {
+            o.previous = state.observer_previous;
+            o.estimate = state.disturbance;
+        }
+    }
+
+    /// Forgets every filter's state, as after power-up.
+    pub fn reset(&mut self) {
+        let cfg = self.config;
+        self.tangential = TangentialEstimate::new(cfg.tangential_force, cfg.dt);
+        self.estimator = cfg.estimator.map(|e| JointEstimator::new(&e, cfg.dt));
+        self.observer = cfg.observer.map(|o| self.fresh_observer(&o));
+    }
+
+    /// Forgets what depends on the motion (after invalid encoders).
+    fn forget_motion(&mut self) {
+        self.tangential.previous = None;
+        if let Some(e) = self.estimator.as_mut() {
+            e.reset();
+        }
+        if let Some((o, _)) = self.observer.as_mut() {
+            *o = DisturbanceObserver::new();
+        }
+    }
+
+    /// One control tick (see the module documentation). Never panics, never allocates; every
+    /// output is finite.
+    pub fn tick(&mut self, input: &TickInput<T, N>) -> TickOutput<T> {
+        let mut status = Status::OK;
+        let chain = &self.chain;
+        let cfg = self.config;
+        let g = chain.gravity;
+
+        let joints_ok = finite_all(&input.q) && finite_all(&input.qd);
+        if !joints_ok {
+            status.insert(Status::INVALID_JOINT);
+        }
+        let torques_ok = finite_all(&input.torques);
+        if !torques_ok && self.estimator.is_some() {
+            status.insert(Status::INVALID_TORQUE);
+        }
+        if !input.k_ref.is_finite() {
+            status.insert(Status::INVALID_REFERENCE);
+        }
+        let forces = cfg.calibration.apply(&input.corner_forces);
+        let cop = center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
+        match cop {
+            // Finite readings that the calibration, the sum or the moments overflowed.
+            CopReading::Invalid if finite_all(&input.corner_forces) => {
+                status.insert(Status::OVERFLOW);
+            }
+            CopReading::Invalid => status.insert(Status::INVALID_FORCE),
+            CopReading::Unloaded { .. } => status.insert(Status::UNLOADED),
+            CopReading::Loaded(_) => {}
+        }
+
+        let mut out = TickOutput::safe(status);
+        match cop {
+            CopReading::Loaded(c) => {
+                out.cop_x = c.x;
+                out.cop_y = c.y;
+                out.normal_force = c.normal_force;
+            }
+            CopReading::Unloaded { normal_force } => out.normal_force = normal_force,
+            CopReading::Invalid => {}
+        }
+        if !joints_ok {
+            self.forget_motion();
+            return out;
+        }
+
+        // The joint state: the encoders as they come, or the estimator's.
+        let (mut q, mut qd) = (input.q, input.qd);
+        let torques = torques_ok.then_some(&input.torques);
+        if let Some(e) = self.estimator.as_mut() {
+            match e.update(&input.q, &input.qd, torques, cfg.dt) {
+                Some(estimate) => (q, qd) = estimate,
+                None => status.insert(Status::OVERFLOW),
+            }
+        }
+        let state = forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd));
+        // `F_T = f0 + c tau_0` from the model (TangentialForce::Model).
+        let mut model_tangential = None;
+        if let Some(e) = self.estimator.as_mut() {
+            e.set_model(chain, &state);
+            if cfg.tangential_force == TangentialForce::Model {
+                let held = torques.copied().unwrap_or([T::zero(); N]);
+                model_tangential = e
+                    .tangential_model(chain, &state, &held)
+                    .map(|fc| (fc, held));
+            }
+        }
+        let momentum = angular_momentum_psi(chain, &state, cfg.phi1);
+        let gravity = gravity_moment(chain, &state);
+        let momentum_x = linear_momentum(chain, &state).x;
+        let tangential = match cfg.tangential_force {
+            TangentialForce::Zero => Some(T::zero()),
+            TangentialForce::MomentumDerivative { .. } => {
+                self.tangential.update(momentum_x, self.inv_dt)
+            }
+            // Reported at the last hold's ankle torque; the law re-solves it with its own.
+            TangentialForce::Model => model_tangential.and_then(|((f0, c), held)| {
+                let ft = f0 + c * held.first().copied().unwrap_or(T::zero());
+                ft.is_finite().then_some(ft)
+            }),
+        };
+        out.momentum = finite_or_zero(momentum, &mut status);
+        out.gravity_moment = finite_or_zero(gravity, &mut status);
+        out.tangential_force = tangential.unwrap_or_else(|| {
+            status.insert(Status::OVERFLOW);
+            T::zero()
+        });
+        let k_ref = match cfg.posture {
+            Some(p) if input.k_ref.is_finite() => {
+                let mass = chain.total_mass();
+                let com = crate::momentum::center_of_mass(chain, &state);
+                let rate = p.rate_for(cfg.gain);
+                posture_reference(input.k_ref, mass, com, cfg.phi1, p.x_ref, rate)
+            }
+            _ => input.k_ref,
+        };
+        if input.k_ref.is_finite() {
+            out.momentum_reference = finite_or_zero(k_ref, &mut status);
+        }
+        out.status = status;
+        if !status.law_applied() {
+            if let Some((o, _)) = self.observer.as_mut() {
+                *o = DisturbanceObserver::new();
+            }
+            return out;
+        }
+        let disturbance = match self.observer.as_mut() {
+            Some((o, a)) => match o.update(momentum, self.inv_dt, *a, cfg.torque_limit) {
+                Some(d) => d,
+                None => {
+                    status.insert(Status::OVERFLOW);
+                    T::zero()
+                }
+            },
+            None => T::zero(),
+        };
+
+        let normal = out.normal_force;
+        // The torque is held for one tick while the body moves on and gravity's moment
+        // drifts at dG/dt = g P_x. The law uses its mean over the hold, G + g P_x dt / 2;
+        // with G alone the loop settles off K_ref by about g dt / (2 z_com) K_ref.
+        let gravity_hold = gravity + g * momentum_x * cfg.dt * T::lit(0.5);
+        let delta_law =
+            (gravity_hold + disturbance + cfg.gain * (momentum - out.momentum_reference)) / normal;
+        let foot_moment = chain.foot.mass * g * chain.foot.com.x;
+        let tangential = match model_tangential {
+            // eq. (6) at the law's point, tau = m_0 g x_0 - phi1 F_T - F_N delta', with
+            // F_T = f0 + c tau: tau = (m_0 g x_0 - phi1 f0 - F_N delta') / (1 + phi1 c).
+            Some(((f0, c), _)) => {
+                let torque =
+                    (foot_moment - cfg.phi1 * f0 - normal * delta_law) / (T::one() + cfg.phi1 * c);
+                let ft = f0 + c * torque;
+                if ft.is_finite() {
+                    ft
+                } else {
+                    out.tangential_force
+                }
+            }
+            None => out.tangential_force,
+        };
+        out.tangential_force = tangential;
+        let reaction = GroundReaction { tangential, normal };
+        let h = chain.foot.ankle_height;
+        let shift = (cfg.phi1 - h) * tangential / normal;
+        let sole = &chain.foot.sole;
+        let (lo, hi) = (sole.heel + cfg.sole_margin, sole.toe - cfg.sole_margin);
+        let zmp_law = delta_law + shift;
+        let zmp = zmp_law.clamp(lo, hi);
+        if zmp != zmp_law {
+            status.insert(Status::CLAMPED);
+        }
+        let delta = zmp - shift;
+        let raw_torque = ankle_torque_for_point_p(&chain.foot, g, reaction, delta, cfg.phi1);
+        let torque = raw_torque.clamp(-cfg.torque_limit, cfg.torque_limit);
+        if torque != raw_torque {
+            status.insert(Status::SATURATED);
+        }
+        let zmp_command = zmp + (raw_torque - torque) / normal;
+
+        let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
+        if !all_finite || !status.law_applied() {
+            // Only extreme (finite) inputs get here, e.g. a `K_ref` of 1e38 N m s in f32 or a
+            // gravity moment over a subnormal `F_N`; no combination of them may command a
+            // non-finite torque. The law is not applied, so it neither clamped nor saturated.
+            status.insert(Status::OVERFLOW);
+            status.remove(Status::CLAMPED | Status::SATURATED);
+            out.status = status;
+            if let Some((o, _)) = self.observer.as_mut() {
+                *o = DisturbanceObserver::new();
+            }
+            return out;
+        }
+        if let Some((o, _)) = self.observer.as_mut() {
+            // The rate the model predicts under the torque commanded: G - F_N delta'_actual,
+            // with F_N delta'_actual = m_0 g x_0 - phi1 F_T - tau (eq. 6).
+            let moment = foot_moment - cfg.phi1 * tangential - torque;
+            let rate = gravity_hold - moment;
+            if rate.is_finite() {
+                o.record(momentum, rate);
+            } else {
+                *o = DisturbanceObserver::new();
+            }
+            out.disturbance = disturbance;
+        }
+        out.delta_prime_law = delta_law;
+        out.delta_prime = delta;
+        out.zmp_command = zmp_command;
+        out.ankle_torque = torque;
+        out.status = status;
+        out
+    }
+}

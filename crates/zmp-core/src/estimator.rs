@@ -1,0 +1,251 @@
+//! The model-based estimator of the joint state: angles and rates from the encoder counts and
+//! the torques commanded, through the chain's dynamics, instead of differencing the counts.
+//!
+//! Differencing a quantised angle at 1 kHz turns one count into a rate step of
+//! `count / dt`, and differencing the linear momentum once more for `F_T` amplifies it again:
+//! on the desktop leg these made the ankle torque chatter (tick-to-tick jitter ~170× that of
+//! exact sensors). The dynamics already know how the chain moves under the torques applied;
+//! the encoders only have to correct the model's drift.
+//!
+//! ## The filter
+//! Each joint is a Kalman filter on `(q_j, q_dot_j)` whose prediction is driven by the model
+//! acceleration of the fixed-foot dynamics (`tau = M(q) q_ddot + b(q, q_dot)`,
+//! [`crate::dynamics`]) under the torques `tau` of the hold that just ended:
+//!
+//! ```text
+//! q_ddot = M(q^)^-1 (tau - b(q^, q_dot^))                      (at the last estimate)
+//! q-     = q^ + dt q_dot^ + dt²/2 q_ddot,    q_dot- = q_dot^ + dt q_ddot     (predict)
+//! nu     = q_enc - q-
+//! q^     = q- + alpha nu,                    q_dot^ = q_dot- + (beta / dt) nu  (correct)
+//! ```
+//!
+//! What the model misses (friction, the foot's compliance, a push) is a white acceleration
+//! error of standard deviation `sigma_a` (rad/s²); the encoder's angle error has standard
+//! deviation `sigma_q` (rad; quantisation gives `count / sqrt(12)`). For that model the
+//! Kalman gains converge to constants that depend only on the tracking index
+//! `Lambda = sigma_a dt² / sigma_q` (Kalata, "The tracking index", IEEE T-AES 20(2), 1984):
+//!
+//! ```text
+//! alpha = -(Lambda² + 8 Lambda - (Lambda + 4) sqrt(Lambda² + 8 Lambda)) / 8
+//! beta  =  (Lambda² + 4 Lambda - Lambda sqrt(Lambda² + 8 Lambda)) / 4
+//! ```
+//!
+//! so the tick uses them directly (a steady-state Kalman filter: no covariance to
+//! propagate, a few multiplications per joint). The model couples the joints only through
+//! the prediction; the corrections are per joint, which is the steady-state filter exactly
+//! when the joints' errors are independent.
+//!
+//! An innovation beyond [`MAX_INNOVATION`] restarts the filter from the encoders.
+//!
+//! `F_T` follows from the same model without differencing: `F_T = dP_x/dt =
+//! sum_i m_i x_ddot_i` at the estimate under `q_ddot`
+//! ([`linear_momentum_rate`](crate::dynamics::linear_momentum_rate);
+//! [`TangentialForce::Model`](crate::TangentialForce::Model)).
+
+use crate::{
+    Chain, ChainState, Real,
+    dynamics::{driven_momentum_rate, linear_momentum_rate, mass_matrix_and_bias_at},
+};
+use nalgebra::{SMatrix, SVector};
+
+/// The estimator's settings: the noise levels that set its gains. With the `serde` feature
+/// every field may be left out, and an empty table (`[estimator]`) turns it on at its
+/// defaults.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
+pub struct EstimatorConfig<T> {
+    /// Standard deviation of an encoder's angle error `sigma_q`, rad. Default 1e-5 (the
+    /// quantisation of a 204,800-count joint encoder, `2 pi / 204800 / sqrt(12)` = 8.9e-6).
+    pub angle_noise: T,
+    /// Standard deviation of the model's acceleration error `sigma_a`, rad/s². Default 1.
+    pub acceleration_noise: T,
+}
+
+impl<T: Real> Default for EstimatorConfig<T> {
+    fn default() -> Self {
+        Self {
+            angle_noise: T::lit(1e-5),
+            acceleration_noise: T::lit(1.0),
+        }
+    }
+}
+
+impl<T: Real> EstimatorConfig<T> {
+    /// Both noise levels positive and finite, and gains finite for the tick `dt` (s).
+    pub fn is_valid(&self, dt: T) -> bool {
+        let positive = |v: T| v.is_finite() && v > T::zero();
+        positive(self.angle_noise)
+            && positive(self.acceleration_noise)
+            && self
+                .gains(dt)
+                .is_some_and(|(a, b)| a.is_finite() && b.is_finite())
+    }
+
+    /// The tracking index `Lambda = sigma_a dt² / sigma_q` for the tick `dt` (s).
+    pub fn tracking_index(&self, dt: T) -> T {
+        self.acceleration_noise * dt * dt / self.angle_noise
+    }
+
+    /// The steady-state gains `(alpha, beta)` for the tick `dt` (s); `None` if the tracking
+    /// index is not positive and finite.
+    pub fn gains(&self, dt: T) -> Option<(T, T)> {
+        steady_state_gains(self.tracking_index(dt))
+    }
+}
+
+/// Kalata's steady-state gains `(alpha, beta)` of the position–velocity Kalman filter for
+/// the tracking index `lambda` (see the module documentation); `None` unless `lambda` is
+/// positive and `lambda² + 8 lambda` finite.
+pub fn steady_state_gains<T: Real>(lambda: T) -> Option<(T, T)> {
+    let disc = lambda * lambda + T::lit(8.0) * lambda;
+    if !(lambda > T::zero() && disc.is_finite()) {
+        return None;
+    }
+    let root = disc.sqrt();
+    let alpha = -(disc - (lambda + T::lit(4.0)) * root) / T::lit(8.0);
+    let beta = (lambda * lambda + T::lit(4.0) * lambda - lambda * root) / T::lit(4.0);
+    Some((alpha, beta))
+}
+
+/// The largest innovation `|q_enc - q-|` the filter corrects, rad: a larger one is no noise
+/// but a jump (a glitch, a re-homed encoder, a restart), and the filter restarts from the
+/// encoders instead of carrying the jump into its rate for many ticks.
+pub const MAX_INNOVATION: f64 = 0.5;
+
+/// The estimator's state between ticks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct JointEstimator<T, const N: usize> {
+    alpha: T,
+    beta_over_dt: T,
+    /// The estimate `(q^, q_dot^)`, if the filter has started.
+    pub(crate) estimate: Option<([T; N], [T; N])>,
+    /// The lower Cholesky factor `L` of `M(q^) = L L'` (`None` if `M` is not positive
+    /// definite) and `b(q^, q_dot^)` at the estimate, for the next prediction: factored once
+    /// per tick, solved up to three times.
+    model: (Option<SMatrix<T, N, N>>, SVector<T, N>),
+}
+
+impl<T: Real, const N: usize> JointEstimator<T, N> {
+    /// A filter that has not started, with the gains of `config` at tick `dt` (valid).
+    pub(crate) fn new(config: &EstimatorConfig<T>, dt: T) -> Self {
+        let (alpha, beta) = config.gains(dt).unwrap_or((T::one(), T::zero()));
+        Self {
+            alpha,
+            beta_over_dt: beta / dt,
+            estimate: None,
+            model: (None, SVector::zeros()),
+        }
+    }
+
+    /// Forgets the estimate (the next tick starts from the encoders).
+    pub(crate) fn reset(&mut self) {
+        self.estimate = None;
+    }
+
+    /// One tick: the encoder angles `q_enc` and rates `qd_enc` (rad, rad/s; the rates only
+    /// start the filter) and the torques of the last hold (`None` if not finite: the
+    /// prediction then has no model acceleration). Returns `(q^, q_dot^)`, or `None` (state
+    /// reset) if the estimate is not finite.
+    pub(crate) fn update(
+        &mut self,
+        q_enc: &[T; N],
+        qd_enc: &[T; N],
+        torques: Option<&[T; N]>,
+        dt: T,
+    ) -> Option<([T; N], [T; N])> {
+        let Some((q, qd)) = self.estimate else {
+            self.estimate = Some((*q_enc, *qd_enc));
+            return Some((*q_enc, *qd_enc));
+        };
+        let qdd = torques
+            .and_then(|tau| self.accelerations(tau))
+            .unwrap_or([T::zero(); N]);
+        // Predict, and the innovation, per joint.
+        let (mut q_new, mut qd_new, mut nu) = ([T::zero(); N], [T::zero(); N], [T::zero(); N]);
+        let half_dt2 = T::lit(0.5) * dt * dt;
+        let prior = q.iter().zip(qd.iter()).zip(qdd.iter()).zip(q_enc.iter());
+        let predicted = q_new.iter_mut().zip(qd_new.iter_mut()).zip(nu.iter_mut());
+        for ((((qj, qdj), aj), qe), ((qn, qdn), nj)) in prior.zip(predicted) {
+            *qn = *qj + dt * *qdj + half_dt2 * *aj;
+            *qdn = *qdj + dt * *aj;
+            *nj = *qe - *qn;
+        }
+        if !nu.iter().all(|n| n.abs() <= T::lit(MAX_INNOVATION)) {
+            self.estimate = Some((*q_enc, *qd_enc));
+            return Some((*q_enc, *qd_enc));
+        }
+        // Correct.
+        for ((qn, qdn), nj) in q_new.iter_mut().zip(qd_new.iter_mut()).zip(nu.iter()) {
+            *qn += self.alpha * *nj;
+            *qdn += self.beta_over_dt * *nj;
+        }
+        let finite = q_new.iter().chain(qd_new.iter()).all(|v| v.is_finite());
+        if finite {
+            self.estimate = Some((q_new, qd_new));
+            Some((q_new, qd_new))
+        } else {
+            self.reset();
+            None
+        }
+    }
+
+    /// The model accelerations `M^-1 (tau - b)` (rad/s²) under the joint torques `tau`
+    /// (N m) at the stored model; `None` if `M` is not positive definite or the result is
+    /// not finite.
+    pub(crate) fn accelerations(&self, tau: &[T; N]) -> Option<[T; N]> {
+        self.solve(SVector::from(*tau) - self.model.1)
+    }
+
+    /// `M^-1 rhs` by the stored factor: `L y = rhs`, then `L' x = y`; `None` without a
+    /// factor or for a result that is not finite.
+    fn solve(&self, rhs: SVector<T, N>) -> Option<[T; N]> {
+        let factor = self.model.0.as_ref()?;
+        let y = factor.solve_lower_triangular(&rhs)?;
+        let x: [T; N] = factor.tr_solve_lower_triangular(&y)?.into();
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+
+    /// `F_T` as an affine function of the ankle torque of the coming hold,
+    /// `F_T = f0 + c tau_0` (N, N/(N m)), at the estimate's kinematics `state` (zero
+    /// accelerations) with the other joints' torques `torques[1..]` (N m) held from the last
+    /// hold: `f0` is `dP_x/dt` under `tau_0 = 0`, `c` the `dP_x/dt` of a unit ankle torque
+    /// without bias. The tick solves it together with eq. (6), whose torque depends on `F_T`,
+    /// so that the `F_T` it uses is the one its own torque will cause. `None` if the model
+    /// gives no finite accelerations.
+    pub(crate) fn tangential_model(
+        &self,
+        chain: &Chain<T, N>,
+        state: &ChainState<T, N>,
+        torques: &[T; N],
+    ) -> Option<(T, T)> {
+        let mut others = *torques;
+        let mut unit = [T::zero(); N];
+        if let (Some(t0), Some(u0)) = (others.first_mut(), unit.first_mut()) {
+            *t0 = T::zero();
+            *u0 = T::one();
+        }
+        let qdd = self.accelerations(&others)?;
+        let per_unit = self.solve(SVector::from(unit))?;
+        let f0 = linear_momentum_rate(chain, state, &qdd).x;
+        let c = driven_momentum_rate(chain, state, &per_unit).x;
+        (f0.is_finite() && c.is_finite()).then_some((f0, c))
+    }
+
+    /// Stores `M` and `b` at the estimate, from its kinematics `state` (computed with zero
+    /// accelerations), for the next tick's prediction.
+    pub(crate) fn set_model(&mut self, chain: &Chain<T, N>, state: &ChainState<T, N>) {
+        let (mass, bias) = mass_matrix_and_bias_at(chain, state);
+        self.model = (mass.cholesky().map(|c| c.unpack()), bias);
+    }
+}
