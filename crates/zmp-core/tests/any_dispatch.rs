@@ -109,13 +109,14 @@ fn any_controller_is_the_controller_it_wraps() {
                         qd: array_from(&step(k)),
                         corner_forces: forces,
                         k_ref: 0.001,
+                        torques: array_from(&step(k + 1)),
                     })
                 })
                 .collect()
         });
         for (k, want) in direct.iter().enumerate() {
             assert_eq!(
-                any.tick(&q, &step(k), forces, 0.001),
+                any.tick(&q, &step(k), &step(k + 1), forces, 0.001),
                 *want,
                 "{n} links, tick {k}"
             );

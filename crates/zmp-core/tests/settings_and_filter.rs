@@ -263,10 +263,12 @@ fn the_foot_is_loaded_from_the_minimum_force_on<T: Real>() {
     assert_eq!(out.normal_force, half + half * T::lit(0.99));
 }
 
-/// `values()` lists the fields in the order of `NAMES`.
+/// `values()` lists the fields in the order of `NAMES` (every addition on, so that each
+/// output has a value).
 fn values_follow_names<T: Real>() {
     let chain = leg::<T>();
-    let mut ctl = MomentumController::new(chain, ControllerConfig::for_chain(&chain)).unwrap();
+    let config = ControllerConfig::for_chain(&chain).with_additions();
+    let mut ctl = MomentumController::new(chain, config).unwrap();
     ctl.tick(&input::<T>(0.0));
     let out = ctl.tick(&input::<T>(0.3));
     let by_name = |name: &str| match name {
@@ -280,6 +282,8 @@ fn values_follow_names<T: Real>() {
         "normal_force" => out.normal_force,
         "tangential_force" => out.tangential_force,
         "gravity_moment" => out.gravity_moment,
+        "momentum_reference" => out.momentum_reference,
+        "disturbance" => out.disturbance,
         other => panic!("unknown output {other}"),
     };
     for (name, value) in TickOutput::<T>::NAMES.iter().zip(out.values()) {

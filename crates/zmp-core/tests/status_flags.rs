@@ -1,11 +1,11 @@
-//! The status flags (`zmp_core::Status`) as a set of seven named flags: each flag is its own
+//! The status flags (`zmp_core::Status`) as a set of eight named flags: each flag is its own
 //! bit, the set operations agree with the sets of names, and the text and serde forms.
 
 use std::collections::BTreeSet;
 use zmp_core::Status;
 
-/// The seven flags in bit order with their names.
-const FLAGS: [(Status, &str); 7] = [
+/// The eight flags in bit order with their names.
+const FLAGS: [(Status, &str); 8] = [
     (Status::CLAMPED, "clamped"),
     (Status::SATURATED, "saturated"),
     (Status::UNLOADED, "unloaded"),
@@ -13,6 +13,7 @@ const FLAGS: [(Status, &str); 7] = [
     (Status::INVALID_FORCE, "invalid_force"),
     (Status::INVALID_REFERENCE, "invalid_reference"),
     (Status::OVERFLOW, "overflow"),
+    (Status::INVALID_TORQUE, "invalid_torque"),
 ];
 
 /// The names of a status as a set.
@@ -20,9 +21,9 @@ fn set(s: Status) -> BTreeSet<&'static str> {
     s.names().collect()
 }
 
-/// Flag `k` is bit `k`; `from_bits` keeps the seven flag bits and drops the eighth;
-/// `INVALID` is the three `INVALID_*` flags and `OVERFLOW`; a single flag's names are its
-/// own name.
+/// Flag `k` is bit `k`; every bit of `from_bits` is a flag; `INVALID` is the three
+/// `INVALID_*` flags of the inputs the law needs and `OVERFLOW` (not `INVALID_TORQUE`, which
+/// only degrades the estimator); a single flag's names are its own name.
 #[test]
 fn each_flag_is_its_own_bit() {
     assert_eq!(Status::OK.bits(), 0);
@@ -31,8 +32,8 @@ fn each_flag_is_its_own_bit() {
         assert_eq!(Status::from_bits(1 << k), *flag);
         assert_eq!(flag.names().collect::<Vec<_>>(), [*name]);
     }
-    assert_eq!(Status::from_bits(0x80), Status::OK);
-    assert_eq!(Status::from_bits(0xff).bits(), 0x7f);
+    assert_eq!(Status::from_bits(0xff).bits(), 0xff);
+    assert_eq!(Status::from_bits(0xff).names().count(), 8);
     assert_eq!(
         set(Status::INVALID),
         BTreeSet::from([
@@ -44,7 +45,7 @@ fn each_flag_is_its_own_bit() {
     );
 }
 
-/// Over all 128 × 128 pairs: `contains` is set inclusion, `intersects` a non-empty
+/// Over all 256 × 256 pairs: `contains` is set inclusion, `intersects` a non-empty
 /// intersection, `|` and `insert` the union, `remove` the difference, `is_ok` emptiness,
 /// and `law_applied` holds exactly when none of the `INVALID` flags nor `UNLOADED` is set.
 #[test]
@@ -56,13 +57,13 @@ fn operations_are_those_of_sets() {
         "invalid_reference",
         "overflow",
     ]);
-    for a in 0..128 {
+    for a in 0..=255u8 {
         let sa = Status::from_bits(a);
         let na = set(sa);
         assert_eq!(na.len(), a.count_ones() as usize);
         assert_eq!(sa.is_ok(), na.is_empty());
         assert_eq!(sa.law_applied(), na.is_disjoint(&stop), "{sa:?}");
-        for b in 0..128 {
+        for b in 0..=255u8 {
             let sb = Status::from_bits(b);
             let nb = set(sb);
             assert_eq!(sa.contains(sb), nb.is_subset(&na), "{sa:?} contains {sb:?}");
@@ -96,19 +97,16 @@ fn debug_lists_the_names() {
     );
 }
 
-/// With serde a status is its bits: every valid one round-trips, every byte with bit 7 set
-/// is refused.
+/// With serde a status is its bits: every byte round-trips, a number past a byte is refused.
 #[test]
 fn serde_is_the_bits() {
     for bits in 0..=255u8 {
         let text = bits.to_string();
-        let parsed = serde_json::from_str::<Status>(&text);
-        if bits < 128 {
-            let s = parsed.unwrap();
-            assert_eq!(s.bits(), bits);
-            assert_eq!(serde_json::to_string(&s).unwrap(), text);
-        } else {
-            assert!(parsed.is_err(), "{bits}");
-        }
+        let s = serde_json::from_str::<Status>(&text).unwrap();
+        assert_eq!(s.bits(), bits);
+        assert_eq!(serde_json::to_string(&s).unwrap(), text);
+    }
+    for text in ["256", "-1", "1.5"] {
+        assert!(serde_json::from_str::<Status>(text).is_err(), "{text}");
     }
 }
