@@ -39,7 +39,7 @@
 //!
 //! `F_T` follows from the same model without differencing: `F_T = dP_x/dt =
 //! sum_i m_i x_ddot_i` at the estimate under `q_ddot`
-//! ([`linear_momentum_rate`](crate::dynamics::linear_momentum_rate);
+//! ([`linear_momentum_rate`];
 //! [`TangentialForce::Model`](crate::TangentialForce::Model)).
 
 use crate::{
@@ -116,6 +116,32 @@ pub fn steady_state_gains<T: Real>(lambda: T) -> Option<(T, T)> {
     let alpha = -(disc - (lambda + T::lit(4.0)) * root) / T::lit(8.0);
     let beta = (lambda * lambda + T::lit(4.0) * lambda - lambda * root) / T::lit(4.0);
     Some((alpha, beta))
+}
+
+/// The lower factor `L` of `M = L L'` by the Cholesky–Banachiewicz recursion,
+/// `L_ij = (M_ij - sum_{k<j} L_ik L_jk) / L_jj`, `L_ii = sqrt(M_ii - sum_{k<i} L_ik²)`;
+/// `None` if a pivot is not positive and finite (`M` not positive definite, or overflowed). Written out rather than
+/// nalgebra's `cholesky()` and triangular solves (26 fewer instructions per M4F tick).
+#[allow(clippy::indexing_slicing)] // indices below N by the loop bounds
+fn cholesky<T: Real, const N: usize>(m: &SMatrix<T, N, N>) -> Option<SMatrix<T, N, N>> {
+    let mut l = SMatrix::<T, N, N>::zeros();
+    for i in 0..N {
+        for j in 0..=i {
+            let mut sum = m[(i, j)];
+            for k in 0..j {
+                sum -= l[(i, k)] * l[(j, k)];
+            }
+            if i == j {
+                if !sum.is_finite() || sum <= T::zero() {
+                    return None;
+                }
+                l[(i, i)] = sum.sqrt();
+            } else {
+                l[(i, j)] = sum / l[(j, j)];
+            }
+        }
+    }
+    Some(l)
 }
 
 /// The largest innovation `|q_enc - q-|` the filter corrects, rad: a larger one is no noise
@@ -209,10 +235,26 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
 
     /// `M^-1 rhs` by the stored factor: `L y = rhs`, then `L' x = y`; `None` without a
     /// factor or for a result that is not finite.
+    #[allow(clippy::indexing_slicing)] // indices below N by the loop bounds
     fn solve(&self, rhs: SVector<T, N>) -> Option<[T; N]> {
-        let factor = self.model.0.as_ref()?;
-        let y = factor.solve_lower_triangular(&rhs)?;
-        let x: [T; N] = factor.tr_solve_lower_triangular(&y)?.into();
+        let l = self.model.0.as_ref()?;
+        let mut x = rhs;
+        // Forward, L y = rhs, then back, L' x = y, in place.
+        for i in 0..N {
+            for k in 0..i {
+                let d = l[(i, k)] * x[k];
+                x[i] -= d;
+            }
+            x[i] /= l[(i, i)];
+        }
+        for i in (0..N).rev() {
+            for k in (i + 1)..N {
+                let d = l[(k, i)] * x[k];
+                x[i] -= d;
+            }
+            x[i] /= l[(i, i)];
+        }
+        let x: [T; N] = x.into();
         x.iter().all(|v| v.is_finite()).then_some(x)
     }
 
@@ -246,6 +288,6 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
     /// accelerations), for the next tick's prediction.
     pub(crate) fn set_model(&mut self, chain: &Chain<T, N>, state: &ChainState<T, N>) {
         let (mass, bias) = mass_matrix_and_bias_at(chain, state);
-        self.model = (mass.cholesky().map(|c| c.unpack()), bias);
+        self.model = (cholesky(&mass), bias);
     }
 }

@@ -43,9 +43,12 @@ enum Encoders {
     Quantised(f64),
 }
 
-/// One closed-loop run: per tick `(t, K_true, K_estimate, x_com, ankle torque)`.
+/// One tick of a run: `(t, K_true, K_estimate, x_com, ankle torque)`.
+type TickRow = (f64, f64, f64, f64, f64);
+
+/// One closed-loop run.
 struct Run {
-    ticks: Vec<(f64, f64, f64, f64, f64)>,
+    ticks: Vec<TickRow>,
 }
 
 /// Runs the leg from `q0` for `seconds` with `config`, the knee swinging if `swing`, an ankle
@@ -166,7 +169,7 @@ fn estimator_tracks_k_through_a_quantised_encoder() {
     with.tangential_force = TangentialForce::Model;
     let a = run(with, [0.0; 2], 3.0, true, 0.0, encoders, |_| 0.0);
     let b = run(config(), [0.0; 2], 3.0, true, 0.0, encoders, |_| 0.0);
-    let rms = |r: &Run, f: &dyn Fn(&[(f64, f64, f64, f64, f64)], usize) -> f64| {
+    let rms = |r: &Run, f: &dyn Fn(&[TickRow], usize) -> f64| {
         let n = r.ticks.len() - 500;
         ((500..r.ticks.len())
             .map(|i| f(&r.ticks, i).powi(2))
@@ -174,8 +177,8 @@ fn estimator_tracks_k_through_a_quantised_encoder() {
             / n as f64)
             .sqrt()
     };
-    let k_err = |s: &[(f64, f64, f64, f64, f64)], i: usize| s[i].2 - s[i].1;
-    let jitter = |s: &[(f64, f64, f64, f64, f64)], i: usize| s[i].4 - s[i - 1].4;
+    let k_err = |s: &[TickRow], i: usize| s[i].2 - s[i].1;
+    let jitter = |s: &[TickRow], i: usize| s[i].4 - s[i - 1].4;
     let (ka, kb) = (rms(&a, &k_err), rms(&b, &k_err));
     let (ja, jb) = (rms(&a, &jitter), rms(&b, &jitter));
     eprintln!(

@@ -288,19 +288,13 @@ fn parse_config(chain: &AnyChain<f64>, kw: &Bound<'_, PyDict>) -> PyResult<Contr
     let kw: Keywords = errors::from_python(kw, Kind::Config, "controller")?;
     let defaults = ControllerSettings::<f64>::default();
     let tangential_force = match (kw.tangential_force, kw.ft_cutoff) {
-        (Some(Source::Zero), Some(_)) => {
+        (Some(Source::Zero | Source::Model), Some(_)) => {
             return Err(errors::err(
                 Kind::Config,
                 "ft_cutoff is only used with tangential_force=\"momentum_derivative\"",
             ));
         }
         (Some(Source::Zero), None) => TangentialForce::Zero,
-        (Some(Source::Model), Some(_)) => {
-            return Err(errors::err(
-                Kind::Config,
-                "ft_cutoff is only used with tangential_force=\"momentum_derivative\"",
-            ));
-        }
         (Some(Source::Model), None) => TangentialForce::Model,
         (_, Some(cutoff)) => TangentialForce::MomentumDerivative { cutoff },
         (_, None) => TangentialForce::default(),

@@ -55,8 +55,9 @@ fn the_columns_name_every_value() {
     let columns = zmp_sim::signals::columns(&names);
     let values = zmp_sim::signals::values(&columns, &out.samples[0]);
     assert_eq!(values.len(), columns.len());
-    // 3 status + 6 x 2 joint + 2 x 2 torque + 3 x 4 corner + 4 + 4 + 2 + 3 + 2 + 3 scalars.
-    assert_eq!(columns.len(), 3 + 12 + 4 + 12 + 4 + 4 + 2 + 3 + 2 + 3);
+    // 3 status + 6 x 2 joint + 2 x 2 torque + 3 x 4 corner + 4 reaction + 4 CoP + 2 ZMP
+    // + 5 momentum (estimate, true, reference, law reference, disturbance) + 2 COM + 3 foot.
+    assert_eq!(columns.len(), 3 + 12 + 4 + 12 + 4 + 4 + 2 + 5 + 2 + 3);
 }
 
 #[test]

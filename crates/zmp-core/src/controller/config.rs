@@ -115,7 +115,7 @@ impl<T: Real> ControllerSettings<T> {
 
     /// The full configuration for a robot with this foot (its ankle height is the default
     /// `phi1`), a tick period `dt` (s), the cells' `calibration`, and the torque limit (N m)
-    /// to use when the settings give none. Not validated: [`MomentumController::new`] does.
+    /// to use when the settings give none. Not validated: [`MomentumController::new`](crate::MomentumController::new) does.
     pub fn resolve(
         &self,
         foot: &Foot<T>,
@@ -156,7 +156,7 @@ impl<T: Real> ControllerSettings<T> {
 }
 
 /// Parameters of the controller. All may be changed between ticks with
-/// [`MomentumController::set_config`]; `K_ref` comes with every tick. Built from
+/// [`MomentumController::set_config`](crate::MomentumController::set_config); `K_ref` comes with every tick. Built from
 /// [`ControllerSettings::resolve`] or [`ControllerConfig::for_chain`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(

@@ -54,15 +54,19 @@ from ._zmp import (
 #: The status flags of a controller tick, as an ``enum.IntFlag`` built from zmp-core's bits:
 #: CLAMPED (the wanted ZMP left the sole less its margin), SATURATED (torque limit),
 #: UNLOADED (F_N below the minimum), INVALID_JOINT / INVALID_FORCE / INVALID_REFERENCE
-#: (a non-finite input), OVERFLOW. Any INVALID_* or UNLOADED means the law was not applied
-#: and the torque is the safe zero. ``Status(result.status)`` decodes a ``StepResult``.
+#: (a non-finite input), OVERFLOW (finite inputs too large to compute with), INVALID_TORQUE
+#: (a non-finite joint torque: the estimator predicted without its model; the law still
+#: applies). Any INVALID_* but INVALID_TORQUE, OVERFLOW or UNLOADED means the law was not
+#: applied and the torque is the safe zero. ``Status(result.status)`` decodes a ``StepResult``.
 Status = _enum.IntFlag(  # type: ignore[misc]
     "Status", {name.upper(): bit for name, bit in _zmp.STATUS_FLAGS}, module=__name__
 )
 Status.__doc__ = """Status flags of a controller tick (paper Section 4 safe output), zmp-core's bits:
 CLAMPED (the wanted ZMP left the sole less its margin), SATURATED (ankle torque limit, N m),
 UNLOADED (F_N below the minimum, N), INVALID_JOINT / INVALID_FORCE / INVALID_REFERENCE (a
-non-finite input), OVERFLOW. Any INVALID_* or UNLOADED: the law was not applied and the
+non-finite input), OVERFLOW (finite inputs too large to compute with), INVALID_TORQUE (a
+non-finite joint torque: the estimator predicted without its model; the law still applies).
+Any INVALID_* but INVALID_TORQUE, OVERFLOW or UNLOADED: the law was not applied and the
 torque is the safe zero. ``Status(result.status)`` decodes a StepResult."""
 
 __all__ = [

@@ -157,6 +157,8 @@ class StepResult:
     normal_force: float
     tangential_force: float
     gravity_moment: float
+    momentum_reference: float
+    disturbance: float
     status: int
     @property
     def flags(self) -> List[str]:
@@ -187,6 +189,9 @@ class MomentumController:
         ft_cutoff: Optional[float] = ...,
         calibration_gain: Optional[Sequence[float]] = ...,
         calibration_offset: Optional[Sequence[float]] = ...,
+        posture: Optional[Dict[str, float]] = ...,
+        estimator: Optional[Dict[str, float]] = ...,
+        observer: Optional[Dict[str, float]] = ...,
     ) -> None: ...
     @staticmethod
     def from_config(leg: Leg, config: Dict[str, Any]) -> MomentumController:
@@ -197,19 +202,27 @@ class MomentumController:
     def config(self) -> Dict[str, Any]:
         """The configuration in force (SI units)."""
     def reset(self) -> None:
-        """Forget the F_T filter state."""
+        """Forget every filter's state (F_T, estimator, observer)."""
     def step(
-        self, q: ArrayLike, qd: ArrayLike, corner_forces: ArrayLike, k_ref: float = 0.0
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        corner_forces: ArrayLike,
+        k_ref: float = 0.0,
+        torques: Optional[ArrayLike] = None,
     ) -> StepResult:
-        """One tick: q (rad), qd (rad/s) of shape (n,), 4 corner forces (N), K_ref (N m s)."""
+        """One tick: q (rad), qd (rad/s) of shape (n,), 4 corner forces (N), K_ref (N m s),
+        the joint torques of the last hold (N m, (n,); read by the estimator)."""
     def run(
         self,
         q: ArrayLike,
         qd: ArrayLike,
         corner_forces: ArrayLike,
         k_ref: Optional[ArrayLike] = None,
+        torques: Optional[ArrayLike] = None,
     ) -> Dict[str, npt.NDArray[Any]]:
-        """Tick over (T, n), (T, n), (T, 4) arrays and K_ref (float or (T,)); (T,) results."""
+        """Tick over (T, n), (T, n), (T, 4) arrays, K_ref (float or (T,)) and the torques of
+        the hold before each tick ((n,) or (T, n)); (T,) results."""
 
 class FixedFootRig:
     """The leg on a fixed, flat foot under held joint torques (RK4), ideal sensors."""
