@@ -389,17 +389,9 @@ impl Summary {
             ),
             (
                 "K estimate error (RMS)",
-                format!(
-                    "{:.3e} N m s ({:.1} % of max |K| {:.3e})",
-                    self.rms_k_estimate_error,
-                    if self.max_abs_k > 0.0 {
-                        1e2 * self.rms_k_estimate_error / self.max_abs_k
-                    } else {
-                        0.0
-                    },
-                    self.max_abs_k
-                ),
+                format!("{:.3e} N m s", self.rms_k_estimate_error),
             ),
+            ("max |K|", format!("{:.3e} N m s", self.max_abs_k)),
             (
                 "min ZMP distance to sole edge",
                 self.min_edge_distance
