@@ -33,7 +33,9 @@ impl Status {
     /// this flag is not part of [`Status::INVALID`].
     pub const INVALID_TORQUE: Self = Self(1 << 7);
 
-    /// All `INVALID_*` flags and `OVERFLOW`.
+    /// All `INVALID_*` flags of the inputs the law needs and `OVERFLOW`. (cargo-mutants'
+    /// `|` → `^` here, and in `law_applied`, is an equivalent mutant: the flags are distinct
+    /// single bits, so their exclusive or is their or.)
     pub const INVALID: Self = Self(
         Self::INVALID_JOINT.0
             | Self::INVALID_FORCE.0
