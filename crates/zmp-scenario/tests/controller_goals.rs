@@ -60,7 +60,7 @@ fn estimator_removes_the_encoder_chatter() {
     let noisy = run_with("momentum-zero", |_| {});
     let ideal = run_with("momentum-zero", |l| l.scenario.sim.sensors.ideal = true);
     let est = run_with("momentum-zero", |l| {
-        estimator_only(&mut l.scenario.sim.controller)
+        estimator_only(&mut l.scenario.sim.controller);
     });
     let jitter = |o: &Outcome| o.summary.torque_jitter.unwrap();
     let zmp = |o: &Outcome| o.summary.rms_zmp_error.unwrap();
