@@ -43,7 +43,7 @@ SPEC = {
     ("Leg", "zmp_for_ankle_torque"): ["s", "s", "pos"],
     ("Leg", "inverse_dynamics"): ["q", "v", "v"],
     ("Leg", "forward_dynamics"): ["q", "v", "v"],
-    ("MomentumController", "run"): ["q", "v", "f4", "s"],
+    ("MomentumController", "run"): ["q", "v", "f4", "s", "v"],
 }
 # Methods with ArrayLike parameters that take one state only (checked with 1-D layouts).
 SINGLE = {
