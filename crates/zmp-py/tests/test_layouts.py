@@ -47,7 +47,7 @@ SPEC = {
 }
 # Methods with ArrayLike parameters that take one state only (checked with 1-D layouts).
 SINGLE = {
-    ("MomentumController", "step"): ["q", "v", "f4"],
+    ("MomentumController", "step"): ["q", "v", "f4", "v"],
     ("FixedFootRig", "__init__"): ["q", "v", "v"],
     ("FixedFootRig", "advance"): ["v"],
 }
