@@ -2,8 +2,9 @@
 
 /// Bit flags telling what happened in a controller tick. `Status::OK` is the empty set.
 ///
-/// The flags combine: a tick can be both `CLAMPED` and `SATURATED`. Any of the `INVALID_*`
-/// flags or `UNLOADED` means the law was not applied and the ankle torque is the safe zero.
+/// The flags combine: a tick can be both `CLAMPED` and `SATURATED`. Any flag of
+/// [`Status::INVALID`] (the `INVALID_*` flags but `INVALID_TORQUE`, and `OVERFLOW`) or
+/// `UNLOADED` means the law was not applied and the ankle torque is the safe zero.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Status(u8);
 
