@@ -228,7 +228,7 @@ fn render(rows: &[(TickInput<f32, 2>, TickOutput<f32>)]) -> String {
         let row: Vec<String> = o.values().into_iter().map(bits).collect();
         let _ = writeln!(s, "    [{}],", row.join(", "));
     }
-    s.push_str("];\n\n/// Host status bits per tick (`Status::bits`).\npub static STATUS: [u8; TICKS] = [\n");
+    s.push_str("];\n\n/// Host status bits per tick (`Status::bits`).\npub static STATUS: [u32; TICKS] = [\n");
     for chunk in rows.chunks(16) {
         let row: Vec<String> = chunk
             .iter()

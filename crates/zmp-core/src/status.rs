@@ -6,7 +6,7 @@
 /// [`Status::INVALID`] (the `INVALID_*` flags but `INVALID_TORQUE`, and `OVERFLOW`) or
 /// `UNLOADED` means the law was not applied and the ankle torque is the safe zero.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub struct Status(u8);
+pub struct Status(u32);
 
 impl Status {
     /// Nothing to report: the law was applied as computed.
@@ -45,12 +45,12 @@ impl Status {
     );
 
     /// The raw bits.
-    pub const fn bits(self) -> u8 {
+    pub const fn bits(self) -> u32 {
         self.0
     }
 
-    /// Flags from raw bits (all eight bits are flags).
-    pub const fn from_bits(bits: u8) -> Self {
+    /// Flags from raw bits (bits without a flag are kept and named by nothing).
+    pub const fn from_bits(bits: u32) -> Self {
         Self(bits)
     }
 
@@ -126,18 +126,18 @@ impl core::fmt::Debug for Status {
     }
 }
 
-/// With the `serde` feature, a status is its bits ([`Status::bits`]), a `u8`.
+/// With the `serde` feature, a status is its bits ([`Status::bits`]), a `u32`.
 #[cfg(feature = "serde")]
 impl serde::Serialize for Status {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.serialize_u8(self.0)
+        serializer.serialize_u32(self.0)
     }
 }
 
-/// Reads the bits of [`Status::bits`] (a number outside `0..=255` is an error).
+/// Reads the bits of [`Status::bits`] (a number outside the `u32` range is an error).
 #[cfg(feature = "serde")]
 impl<'de> serde::Deserialize<'de> for Status {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        <u8 as serde::Deserialize>::deserialize(deserializer).map(Self::from_bits)
+        <u32 as serde::Deserialize>::deserialize(deserializer).map(Self::from_bits)
     }
 }

@@ -57,13 +57,13 @@ fn operations_are_those_of_sets() {
         "invalid_reference",
         "overflow",
     ]);
-    for a in 0..=255u8 {
+    for a in 0..=255u32 {
         let sa = Status::from_bits(a);
         let na = set(sa);
         assert_eq!(na.len(), a.count_ones() as usize);
         assert_eq!(sa.is_ok(), na.is_empty());
         assert_eq!(sa.law_applied(), na.is_disjoint(&stop), "{sa:?}");
-        for b in 0..=255u8 {
+        for b in 0..=255u32 {
             let sb = Status::from_bits(b);
             let nb = set(sb);
             assert_eq!(sa.contains(sb), nb.is_subset(&na), "{sa:?} contains {sb:?}");
@@ -97,16 +97,17 @@ fn debug_lists_the_names() {
     );
 }
 
-/// With serde a status is its bits: every byte round-trips, a number past a byte is refused.
+/// With serde a status is its bits, a `u32`: the flag bytes and the widest value round-trip,
+/// a number past `u32` (or negative, or fractional) is refused.
 #[test]
 fn serde_is_the_bits() {
-    for bits in 0..=255u8 {
+    for bits in (0..=255u32).chain([1 << 31, u32::MAX]) {
         let text = bits.to_string();
         let s = serde_json::from_str::<Status>(&text).unwrap();
         assert_eq!(s.bits(), bits);
         assert_eq!(serde_json::to_string(&s).unwrap(), text);
     }
-    for text in ["256", "-1", "1.5"] {
+    for text in ["4294967296", "-1", "1.5"] {
         assert!(serde_json::from_str::<Status>(text).is_err(), "{text}");
     }
 }

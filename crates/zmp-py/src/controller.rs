@@ -33,7 +33,7 @@ fn tick<const N: usize>(
 }
 
 /// The names of the flags set in `bits`, in bit order.
-fn flag_names(bits: u8) -> Vec<&'static str> {
+fn flag_names(bits: u32) -> Vec<&'static str> {
     Status::from_bits(bits).names().collect()
 }
 
@@ -77,7 +77,7 @@ pub struct StepResult {
     /// The disturbance observer's estimate of the unmodelled moment, N m.
     disturbance: f64,
     /// The status bits (`zmp.Status`).
-    status: u8,
+    status: u32,
 }
 
 impl From<TickOutput<f64>> for StepResult {
@@ -142,7 +142,7 @@ impl StepResult {
         status: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         errors::guard(|| {
-            let status: u8 = errors::integer(status, "status", Kind::Input, 0..=u8::MAX)?;
+            let status: u32 = errors::integer(status, "status", Kind::Input, 0..=u32::MAX)?;
             Ok(Self {
                 ankle_torque,
                 momentum,
@@ -485,7 +485,7 @@ impl MomentumController {
     /// (T, n); corner_forces (N): (T, 4); k_ref (N m s): a float or (T,); torques (N m):
     /// (n,) or (T, n), the torques commanded over the hold before each tick (default zeros).
     /// Returns a dict of (T,) float arrays named as the `StepResult` fields, `status` as
-    /// uint8.
+    /// uint32.
     #[pyo3(signature = (q, qd, corner_forces, k_ref = None, torques = None))]
     fn run<'py>(
         &self,
@@ -519,7 +519,7 @@ impl MomentumController {
             let mut guard = self.lock(py)?;
             let mut ctl = *guard;
             let mut values = vec![0.0; t * FIELDS.len()];
-            let mut status = vec![0u8; t];
+            let mut status = vec![0u32; t];
             chunked(py, t, |range| {
                 let (a, b) = (range.start, range.end);
                 let rows = values.get_mut(a * FIELDS.len()..b * FIELDS.len());

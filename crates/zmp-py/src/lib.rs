@@ -42,7 +42,7 @@ fn _panic_for_tests(py: Python<'_>, detached: bool) -> PyResult<()> {
 /// The status bits of a controller tick, `(name, bit)` in bit order, from zmp-core.
 fn status_flags(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     let list = PyList::empty(py);
-    for bit in 0..8u8 {
+    for bit in 0..u32::BITS {
         let flag = zmp_core::Status::from_bits(1 << bit);
         if let Some(name) = flag.names().next() {
             list.append((name, flag.bits()))?;

@@ -30,7 +30,7 @@ def test_step_equals_run():
     run = b.run(q, qd, f, k)
     for key in run:
         np.testing.assert_array_equal(run[key], [getattr(s, key) for s in steps])
-    assert run["status"].dtype == np.uint8
+    assert run["status"].dtype == np.uint32
     assert "unloaded" in steps[17].flags and steps[17].ankle_torque == 0.0
     # reset() forgets the F_T filter: the same inputs give the same outputs again.
     a.reset()

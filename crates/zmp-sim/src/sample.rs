@@ -95,7 +95,7 @@ pub struct Sample {
     /// True foot pitch about +y.
     pub foot_pitch: f64,
     /// The controller's status bits (zmp-core `Status::bits`).
-    pub status: u8,
+    pub status: u32,
     /// Whether a fall has been detected (now or earlier).
     pub fallen: bool,
 }

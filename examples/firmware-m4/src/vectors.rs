@@ -1118,7 +1118,7 @@ pub static OUTPUTS: [[u32; 12]; TICKS] = [
 ];
 
 /// Host status bits per tick (`Status::bits`).
-pub static STATUS: [u8; TICKS] = [
+pub static STATUS: [u32; TICKS] = [
     0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
     0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
     0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,

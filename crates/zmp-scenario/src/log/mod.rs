@@ -148,7 +148,7 @@ impl Log {
             let channel = w.add_channel(schema, topic, "json", &none).map_err(err)?;
             channels.push((topic, channel));
         }
-        let mut flags: Vec<&str> = Status::from_bits(u8::MAX).names().collect();
+        let mut flags: Vec<&str> = Status::from_bits(u32::MAX).names().collect();
         flags.push("bits");
         let schema = w
             .add_schema(
@@ -273,7 +273,7 @@ impl Log {
             self.write(channel, s.time, &msg)?;
         }
         let st = Status::from_bits(s.status);
-        let mut msg: Map<String, Value> = Status::from_bits(u8::MAX)
+        let mut msg: Map<String, Value> = Status::from_bits(u32::MAX)
             .names()
             .map(|n| (n.to_owned(), json!(u8::from(st.names().any(|m| m == n)))))
             .collect();
