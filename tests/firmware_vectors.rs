@@ -68,8 +68,10 @@ fn corner_forces(normal: f64, p: f64, noise: &mut Noise) -> [f32; 4] {
     split.map(|s| (0.5 * normal * s + 0.02 * noise.next()) as f32)
 }
 
+/// The angle in whole counts of the simulator's default encoder (204,800 per turn: fault
+/// detection's default thresholds are ten of its counts).
 fn quantise_angle(q: f64) -> f32 {
-    let count = std::f64::consts::TAU / 16384.0;
+    let count = std::f64::consts::TAU / 204_800.0;
     ((q / count).round() * count) as f32
 }
 
@@ -110,10 +112,17 @@ fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
         }
     }
     // The other paths, from the last closed-loop state (the plant is not integrated here).
-    let last = rows.last().expect("closed-loop ticks").0;
+    // The leg held still there: the angles stay, the rates are zero but for a flicker of
+    // 1e-6 rad/s in turn, so that fault detection sees new readings (a bit-identical tick is
+    // a dropped one, the last two below) and no stale encoder (nothing moves).
+    let mut last = rows.last().expect("closed-loop ticks").0;
+    last.qd = [0.0, 0.0];
+    let mut flicker = false;
     let mut special = |f: &dyn Fn(&mut TickInput<f32, 2>), count: usize| {
         for _ in 0..count {
             let mut input = last;
+            flicker = !flicker;
+            input.qd[0] = if flicker { 1e-6 } else { 2e-6 };
             f(&mut input);
             let out = ctl.tick(&input);
             rows.push((input, out));
@@ -146,6 +155,28 @@ fn generate() -> Vec<(TickInput<f32, 2>, TickOutput<f32>)> {
         2,
     ); // heavy load, far-off reference: clamped and saturated
     special(&|_| {}, 5); // recovery
+    // Sensor faults (fault detection is one of the additions).
+    special(&|i| i.corner_forces[1] = 0.0, 3); // a dead cell: its partner stands in
+    special(&|i| i.q[1] += 0.01, 2); // an encoder jump: absorbed as an offset
+    special(&|_| {}, 25); // the offset goes back (a second jump) and the sensors clear
+    // A stuck cell (cell 0 holds while the others move), then its partner dead: safe mode.
+    for n in 0..18 {
+        special(
+            &|i| {
+                i.corner_forces[0] = 3.0;
+                i.corner_forces[2] += 0.01 * n as f32;
+                i.corner_forces[1] = if n >= 16 { 0.0 } else { 3.0 };
+            },
+            1,
+        );
+    }
+    special(&|_| {}, 25); // the cells clear
+    // A dropped tick: the same readings again (twice), answered with the last output.
+    let again = rows.last().expect("special ticks").0;
+    for _ in 0..2 {
+        let out = ctl.tick(&again);
+        rows.push((again, out));
+    }
     rows
 }
 
@@ -255,6 +286,15 @@ fn firmware_vectors_are_current() {
         Status::INVALID_REFERENCE,
         Status::INVALID_TORQUE,
         Status::OVERFLOW,
+        Status::CELL_STUCK,
+        Status::CELL_IMPLAUSIBLE,
+        Status::CELLS_DEGRADED,
+        Status::SAFE_MODE,
+        Status::ENCODER_JUMP,
+        Status::INPUT_REPEATED,
+        Status::cell(0),
+        Status::cell(1),
+        Status::encoder(1),
     ] {
         assert!(
             statuses.iter().any(|s| s.contains(flag)),

@@ -16,8 +16,8 @@ use arbitrary::Unstructured;
 use zmp_core::any::{AnyChain, AnyController, MAX_LINKS, array_from};
 use zmp_core::reference::DESKTOP_LEG;
 use zmp_core::{
-    Calibration, ControllerConfig, EstimatorConfig, FilterState, Foot, JointEstimate, Link,
-    ObserverConfig, PostureConfig, Real, Sagittal, Sole, SolePoint, Status, TangentialForce,
+    Calibration, ControllerConfig, EstimatorConfig, FaultConfig, FilterState, Foot, JointEstimate,
+    Link, ObserverConfig, PostureConfig, Real, Sagittal, Sole, SolePoint, Status, TangentialForce,
     TickOutput,
 };
 
@@ -141,6 +141,15 @@ fn config<T: Float>(u: &mut Unstructured<'_>, h: f64) -> ControllerConfig<T> {
         }),
         observer: additions.then(|| ObserverConfig {
             rate: Some(real(u, 40.0)),
+        }),
+        fault_detection: additions.then(|| FaultConfig {
+            cell_tolerance: real(u, 0.5),
+            cell_relative: real(u, 0.2),
+            stale_time: real(u, 0.015),
+            clear_time: real(u, 0.02),
+            max_angle_step: real(u, 1e-3),
+            stale_motion: real(u, 3e-4),
+            rate_cutoff: real(u, 100.0),
         }),
         gain: real(u, 10.0),
         phi1: real(u, h),

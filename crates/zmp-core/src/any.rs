@@ -379,7 +379,12 @@ mod tests {
     #[test]
     fn dispatched_tick_equals_the_direct_tick() {
         let leg = DESKTOP_LEG;
-        let config = ControllerConfig::for_chain(&leg).with_additions();
+        // Fault detection's memory is not part of the filter state (a moved controller judges
+        // its sensors afresh), and it would answer the repeated input as a dropped tick.
+        let config = ControllerConfig {
+            fault_detection: None,
+            ..ControllerConfig::for_chain(&leg).with_additions()
+        };
         let mut direct = MomentumController::new(leg, config).unwrap();
         let mut any = AnyController::new(AnyChain::N2(leg), config).unwrap();
         let input = TickInput {

@@ -55,6 +55,7 @@ pub mod controller;
 pub mod cop;
 pub mod dynamics;
 pub mod estimator;
+pub mod faults;
 pub mod kinematics;
 pub mod model;
 pub mod momentum;
@@ -74,6 +75,7 @@ pub use controller::{
 };
 pub use cop::{Calibration, CenterOfPressure, CopReading};
 pub use estimator::EstimatorConfig;
+pub use faults::FaultConfig;
 pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};
 pub use model::{Chain, Foot, Link, ModelError, Sole};
 pub use observer::ObserverConfig;

@@ -34,6 +34,56 @@ impl Status {
     /// this flag is not part of [`Status::INVALID`].
     pub const INVALID_TORQUE: Self = Self(1 << 7);
 
+    /// Fault detection ([`crate::faults`]): a loaded cell held a bit-identical reading for
+    /// `stale_time` while another cell's changed (stuck).
+    pub const CELL_STUCK: Self = Self(1 << 8);
+    /// Fault detection: the two cells of a pair disagreed beyond the tolerance (a dead,
+    /// biased, spiking or noisy cell); the model named the faulty one.
+    pub const CELL_IMPLAUSIBLE: Self = Self(1 << 9);
+    /// Fault detection: a joint angle jumped beyond `max_angle_step` in one tick; the jump
+    /// was absorbed as an offset.
+    pub const ENCODER_JUMP: Self = Self(1 << 10);
+    /// Fault detection: a joint angle held while its rate said it moved; it is dead-reckoned.
+    pub const ENCODER_STALE: Self = Self(1 << 11);
+    /// Fault detection: every reading was bit for bit the last tick's (a dropped tick): the
+    /// last output is repeated and nothing is updated.
+    pub const INPUT_REPEATED: Self = Self(1 << 12);
+    /// Fallback: a cell is excluded and its partner stands in for it (`F_N` and the CoP from
+    /// the other three). The law is applied.
+    pub const CELLS_DEGRADED: Self = Self(1 << 13);
+    /// Fallback: both cells of a pair are excluded: `F_N` is the weight and the CoP comes
+    /// from eq. (6) with the commanded torque. The law is applied.
+    pub const SAFE_MODE: Self = Self(1 << 14);
+
+    /// Bit of the first per-cell flag ([`Status::cell`]).
+    const CELL_BIT: u32 = 16;
+    /// Bit of the first per-encoder flag ([`Status::encoder`]).
+    const ENCODER_BIT: u32 = 20;
+
+    /// Fault detection: corner cell `k` (0..4) is not believed this tick. Other `k` give
+    /// [`Status::OK`].
+    pub const fn cell(k: usize) -> Self {
+        if k < 4 {
+            Self(1 << (Self::CELL_BIT + k as u32))
+        } else {
+            Self::OK
+        }
+    }
+
+    /// Fault detection: the encoder of joint `j` (0..6, the ankle 0) is not trusted this
+    /// tick (its angle corrected or dead-reckoned, its rate the detector's). Other `j` give
+    /// [`Status::OK`].
+    pub const fn encoder(j: usize) -> Self {
+        if j < crate::any::MAX_LINKS {
+            Self(1 << (Self::ENCODER_BIT + j as u32))
+        } else {
+            Self::OK
+        }
+    }
+
+    /// Every flag of fault detection and its fallbacks, the per-sensor bits included.
+    pub const FAULTS: Self = Self(0x03ff_7f00);
+
     /// All `INVALID_*` flags of the inputs the law needs and `OVERFLOW`. (cargo-mutants'
     /// `|` → `^` here, and in `law_applied`, is an equivalent mutant: the flags are distinct
     /// single bits, so their exclusive or is their or.)
@@ -84,19 +134,38 @@ impl Status {
         self.0 &= !other.0;
     }
 
+    /// Every flag with its name, in bit order.
+    pub const NAMED: [(Status, &'static str); 25] = [
+        (Status::CLAMPED, "clamped"),
+        (Status::SATURATED, "saturated"),
+        (Status::UNLOADED, "unloaded"),
+        (Status::INVALID_JOINT, "invalid_joint"),
+        (Status::INVALID_FORCE, "invalid_force"),
+        (Status::INVALID_REFERENCE, "invalid_reference"),
+        (Status::OVERFLOW, "overflow"),
+        (Status::INVALID_TORQUE, "invalid_torque"),
+        (Status::CELL_STUCK, "cell_stuck"),
+        (Status::CELL_IMPLAUSIBLE, "cell_implausible"),
+        (Status::ENCODER_JUMP, "encoder_jump"),
+        (Status::ENCODER_STALE, "encoder_stale"),
+        (Status::INPUT_REPEATED, "input_repeated"),
+        (Status::CELLS_DEGRADED, "cells_degraded"),
+        (Status::SAFE_MODE, "safe_mode"),
+        (Status::cell(0), "cell0_excluded"),
+        (Status::cell(1), "cell1_excluded"),
+        (Status::cell(2), "cell2_excluded"),
+        (Status::cell(3), "cell3_excluded"),
+        (Status::encoder(0), "encoder0_distrusted"),
+        (Status::encoder(1), "encoder1_distrusted"),
+        (Status::encoder(2), "encoder2_distrusted"),
+        (Status::encoder(3), "encoder3_distrusted"),
+        (Status::encoder(4), "encoder4_distrusted"),
+        (Status::encoder(5), "encoder5_distrusted"),
+    ];
+
     /// The names of the set flags, in bit order.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
-        const NAMES: [(Status, &str); 8] = [
-            (Status::CLAMPED, "clamped"),
-            (Status::SATURATED, "saturated"),
-            (Status::UNLOADED, "unloaded"),
-            (Status::INVALID_JOINT, "invalid_joint"),
-            (Status::INVALID_FORCE, "invalid_force"),
-            (Status::INVALID_REFERENCE, "invalid_reference"),
-            (Status::OVERFLOW, "overflow"),
-            (Status::INVALID_TORQUE, "invalid_torque"),
-        ];
-        NAMES
+        Self::NAMED
             .into_iter()
             .filter(move |(flag, _)| self.contains(*flag))
             .map(|(_, name)| name)

@@ -13,9 +13,9 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::cell::Cell;
 use zmp_core::{
-    Calibration, ControllerConfig, CopReading, EstimatorConfig, FilterState, JointEstimate,
-    JointState, MomentumController, ObserverConfig, PostureConfig, Real, Status, TangentialForce,
-    TickInput, TickOutput, cop::center_of_pressure, forward_kinematics, momentum,
+    Calibration, ControllerConfig, CopReading, EstimatorConfig, FaultConfig, FilterState,
+    JointEstimate, JointState, MomentumController, ObserverConfig, PostureConfig, Real, Status,
+    TangentialForce, TickInput, TickOutput, cop::center_of_pressure, forward_kinematics, momentum,
     reference::DESKTOP_LEG,
 };
 
@@ -181,6 +181,7 @@ fn controller<T: Real>(case: &Case) -> Option<MomentumController<T, 2>> {
         posture: None,
         estimator: None,
         observer: None,
+        fault_detection: None,
     };
     let config = match case.additions {
         None => config,
@@ -196,6 +197,7 @@ fn controller<T: Real>(case: &Case) -> Option<MomentumController<T, 2>> {
                     acceleration_noise: a[3],
                 }),
                 observer: Some(ObserverConfig { rate: Some(a[4]) }),
+                fault_detection: Some(FaultConfig::default()),
                 tangential_force: if case.zero_tangential {
                     TangentialForce::Zero
                 } else {
@@ -252,11 +254,15 @@ fn check<T: Real>(
         "{s:?}"
     );
 
-    // The cells: the reading of `cop`, zero (and a flag) where there is none.
+    // The cells: the reading of `cop`, zero (and a flag) where there is none. (A flag of
+    // fault detection means a cell or an encoder was not believed, or the last output was
+    // repeated: then the outputs are checked for what holds whatever the readings.)
+    let faults = s.intersects(Status::FAULTS | Status::INPUT_REPEATED);
     let calibrated = cfg.calibration.apply(&input.corner_forces);
     let reading = center_of_pressure(&chain.foot, &calibrated, cfg.min_normal_force);
     let z = T::zero();
     match reading {
+        _ if faults => {}
         CopReading::Loaded(c) => {
             assert!(!s.contains(Status::UNLOADED));
             assert!(c.normal_force >= cfg.min_normal_force, "{c:?}");
@@ -304,7 +310,8 @@ fn check<T: Real>(
         (Some(_), Some(e)) => (e.q, e.qd),
         _ => (input.q, input.qd),
     };
-    if joints_ok {
+    if faults {
+    } else if joints_ok {
         let state = forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd));
         let honest = [
             (

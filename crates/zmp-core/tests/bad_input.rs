@@ -3,7 +3,7 @@
 //! does for setpoints). Every output must be finite, the torque within its limit, the flags
 //! exactly the expected ones, and the torque the safe zero whenever the law could not be
 //! applied. The enumeration runs for the paper's law and again with every addition on
-//! (posture loop, estimator with `F_T` from its model, observer), whose input also includes
+//! (posture loop, estimator with `F_T` from its model, observer, fault detection), whose input also includes
 //! the last hold's joint torques and whose state carries bad values from tick to tick.
 //! (Arbitrary bit patterns everywhere, state and configuration included: `arbitrary_bits.rs`.)
 
@@ -86,9 +86,25 @@ fn all_finite<T: Real>(o: &TickOutput<T>) -> bool {
     o.values().iter().all(|v| v.is_finite())
 }
 
-fn check_one<T: Real>(ctl: &mut MomentumController<T, 2>, v: &[f64; POSITIONS], what: &str) {
+fn check_one<T: Real>(
+    ctl: &mut MomentumController<T, 2>,
+    v: &[f64; POSITIONS],
+    what: &str,
+    last: &mut Option<TickOutput<T>>,
+) {
     let cfg = *ctl.config();
     let out = ctl.tick(&input::<T>(v));
+    let previous = last.replace(out);
+    if out.status.contains(Status::INPUT_REPEATED) {
+        // The same readings as the last tick (only K_ref or the torques differ): a dropped
+        // tick, answered with the last output.
+        let mut held = out;
+        held.status.remove(Status::INPUT_REPEATED);
+        let mut was = previous.expect("a repeated tick follows a tick");
+        was.status.remove(Status::INPUT_REPEATED);
+        assert_eq!(held, was, "{what}: a dropped tick repeats the last output");
+        return;
+    }
     assert!(all_finite(&out), "{what}: non-finite output {out:?}");
     assert!(
         out.ankle_torque.abs() <= cfg.torque_limit,
@@ -98,6 +114,11 @@ fn check_one<T: Real>(ctl: &mut MomentumController<T, 2>, v: &[f64; POSITIONS], 
     let (expected, law) = expected_status(v, cfg.min_normal_force, cfg.estimator.is_some());
     let mut got = out.status;
     got.remove(Status::CLAMPED | Status::SATURATED);
+    // Fault detection (one of the additions) judges hostile readings as sensor faults too
+    // (a huge angle is an impossible jump, a cell far from its partner implausible, a value
+    // that rounds to the last one a repeated tick): its flags sit beside the invalid ones,
+    // which stay exactly as expected.
+    got.remove(Status::FAULTS);
     if law {
         // Only huge angles (their sum), rates, references or torques can still overflow: in
         // K_Psi, F_T, the estimator or the law.
@@ -140,17 +161,23 @@ fn enumerate_bad_values<T: Real>(config: ControllerConfig<T>) {
     let mut ctl = MomentumController::new(chain, config).unwrap();
     let base = nominal();
     let mut cases = 0;
+    let mut last = None;
     for i in 0..POSITIONS {
         for a in SPECIAL {
             let mut v = base;
             v[i] = a;
-            check_one(&mut ctl, &v, &format!("position {i} = {a}"));
+            check_one(&mut ctl, &v, &format!("position {i} = {a}"), &mut last);
             cases += 1;
             for j in (i + 1)..POSITIONS {
                 for b in SPECIAL {
                     let mut w = v;
                     w[j] = b;
-                    check_one(&mut ctl, &w, &format!("positions {i} = {a}, {j} = {b}"));
+                    check_one(
+                        &mut ctl,
+                        &w,
+                        &format!("positions {i} = {a}, {j} = {b}"),
+                        &mut last,
+                    );
                     cases += 1;
                 }
             }

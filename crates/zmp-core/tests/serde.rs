@@ -94,6 +94,10 @@ fn settings_round_trip_and_tangential_force_is_tagged() {
         }),
         estimator: Some(zmp_core::EstimatorConfig::default()),
         observer: None,
+        fault_detection: Some(zmp_core::FaultConfig {
+            cell_tolerance: 0.25,
+            ..zmp_core::FaultConfig::default()
+        }),
     };
     let v = to_value(settings).unwrap();
     assert_eq!(v["tangential_force"], json!({"kind": "zero"}));
@@ -107,6 +111,24 @@ fn settings_round_trip_and_tangential_force_is_tagged() {
         from_value::<ControllerSettings<f32>>(d).unwrap(),
         ControllerSettings::default()
     );
+
+    // Fault detection: a flag (the defaults, or off) or a table of thresholds.
+    let fd = |s: &str| from_str::<ControllerSettings<f64>>(s).map(|c| c.fault_detection);
+    let defaults = Some(zmp_core::FaultConfig::default());
+    assert_eq!(fd(r#"{"fault_detection": true}"#).unwrap(), defaults);
+    assert_eq!(fd(r#"{"fault_detection": false}"#).unwrap(), None);
+    assert_eq!(fd(r#"{"fault_detection": null}"#).unwrap(), None);
+    assert_eq!(fd(r#"{"fault_detection": {}}"#).unwrap(), defaults);
+    assert_eq!(fd("{}").unwrap(), None);
+    let table = fd(r#"{"fault_detection": {"stale_time": 0.03}}"#).unwrap();
+    assert_eq!(table.map(|f| f.stale_time), Some(0.03));
+    for bad in [
+        r#"{"fault_detection": 1}"#,
+        r#"{"fault_detection": "on"}"#,
+        r#"{"fault_detection": {"stale": 0.03}}"#,
+    ] {
+        assert!(fd(bad).is_err(), "{bad} accepted");
+    }
 
     let tf = |s: &str| from_str::<TangentialForce<f64>>(s);
     assert_eq!(
@@ -177,7 +199,7 @@ fn config_filter_state_and_status_round_trip() {
     assert_eq!(to_value(both).unwrap(), json!(3));
     assert_eq!(from_str::<Status>("3").unwrap(), both);
     assert_eq!(from_str::<Status>("128").unwrap(), Status::INVALID_TORQUE);
-    assert!(from_str::<Status>("256").is_err());
+    assert!(from_str::<Status>("4294967296").is_err());
 }
 
 #[test]

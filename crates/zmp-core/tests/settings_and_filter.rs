@@ -46,6 +46,7 @@ fn settings_resolve_and_come_back<T: Real>() {
         }),
         estimator: None,
         observer: Some(zmp_core::ObserverConfig { rate: None }),
+        fault_detection: Some(zmp_core::FaultConfig::default()),
     };
     let config = given.resolve(&chain.foot, dt, cal, T::lit(3.0));
     assert_eq!(
@@ -68,6 +69,8 @@ fn config_errors_have_distinct_messages<T: Real>() {
         ConfigError::Estimator,
         ConfigError::Observer,
         ConfigError::ModelNeedsEstimator,
+        ConfigError::FaultDetection,
+        ConfigError::CornerPairs,
         ConfigError::Dt,
         ConfigError::Cutoff,
         ConfigError::Calibration,

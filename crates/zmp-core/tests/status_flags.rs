@@ -1,19 +1,36 @@
-//! The status flags (`zmp_core::Status`) as a set of eight named flags: each flag is its own
-//! bit, the set operations agree with the sets of names, and the text and serde forms.
+//! The status flags (`zmp_core::Status`) as a set of named flags: each flag is its own bit,
+//! the set operations agree with the sets of names, and the text and serde forms.
 
 use std::collections::BTreeSet;
 use zmp_core::Status;
 
-/// The eight flags in bit order with their names.
-const FLAGS: [(Status, &str); 8] = [
-    (Status::CLAMPED, "clamped"),
-    (Status::SATURATED, "saturated"),
-    (Status::UNLOADED, "unloaded"),
-    (Status::INVALID_JOINT, "invalid_joint"),
-    (Status::INVALID_FORCE, "invalid_force"),
-    (Status::INVALID_REFERENCE, "invalid_reference"),
-    (Status::OVERFLOW, "overflow"),
-    (Status::INVALID_TORQUE, "invalid_torque"),
+/// Every flag with its bit and name, in bit order (bit 15 and bits 26-31 are free).
+const FLAGS: [(Status, u32, &str); 25] = [
+    (Status::CLAMPED, 0, "clamped"),
+    (Status::SATURATED, 1, "saturated"),
+    (Status::UNLOADED, 2, "unloaded"),
+    (Status::INVALID_JOINT, 3, "invalid_joint"),
+    (Status::INVALID_FORCE, 4, "invalid_force"),
+    (Status::INVALID_REFERENCE, 5, "invalid_reference"),
+    (Status::OVERFLOW, 6, "overflow"),
+    (Status::INVALID_TORQUE, 7, "invalid_torque"),
+    (Status::CELL_STUCK, 8, "cell_stuck"),
+    (Status::CELL_IMPLAUSIBLE, 9, "cell_implausible"),
+    (Status::ENCODER_JUMP, 10, "encoder_jump"),
+    (Status::ENCODER_STALE, 11, "encoder_stale"),
+    (Status::INPUT_REPEATED, 12, "input_repeated"),
+    (Status::CELLS_DEGRADED, 13, "cells_degraded"),
+    (Status::SAFE_MODE, 14, "safe_mode"),
+    (Status::cell(0), 16, "cell0_excluded"),
+    (Status::cell(1), 17, "cell1_excluded"),
+    (Status::cell(2), 18, "cell2_excluded"),
+    (Status::cell(3), 19, "cell3_excluded"),
+    (Status::encoder(0), 20, "encoder0_distrusted"),
+    (Status::encoder(1), 21, "encoder1_distrusted"),
+    (Status::encoder(2), 22, "encoder2_distrusted"),
+    (Status::encoder(3), 23, "encoder3_distrusted"),
+    (Status::encoder(4), 24, "encoder4_distrusted"),
+    (Status::encoder(5), 25, "encoder5_distrusted"),
 ];
 
 /// The names of a status as a set.
@@ -21,19 +38,36 @@ fn set(s: Status) -> BTreeSet<&'static str> {
     s.names().collect()
 }
 
-/// Flag `k` is bit `k`; every bit of `from_bits` is a flag; `INVALID` is the three
+/// Each flag is its bit; `names` names exactly the flags set (an unnamed bit names nothing);
+/// `FAULTS` is the fault flags and per-sensor bits; `cell`/`encoder` past the sensors are
+/// empty; `INVALID` is the three
 /// `INVALID_*` flags of the inputs the law needs and `OVERFLOW` (not `INVALID_TORQUE`, which
 /// only degrades the estimator); a single flag's names are its own name.
 #[test]
 fn each_flag_is_its_own_bit() {
     assert_eq!(Status::OK.bits(), 0);
-    for (k, (flag, name)) in FLAGS.iter().enumerate() {
-        assert_eq!(flag.bits(), 1 << k, "{name}");
-        assert_eq!(Status::from_bits(1 << k), *flag);
-        assert_eq!(flag.names().collect::<Vec<_>>(), [*name]);
+    for (flag, bit, name) in FLAGS {
+        assert_eq!(flag.bits(), 1 << bit, "{name}");
+        assert_eq!(Status::from_bits(1 << bit), flag);
+        assert_eq!(flag.names().collect::<Vec<_>>(), [name]);
     }
-    assert_eq!(Status::from_bits(0xff).bits(), 0xff);
-    assert_eq!(Status::from_bits(0xff).names().count(), 8);
+    assert_eq!(Status::from_bits(u32::MAX).bits(), u32::MAX);
+    assert_eq!(Status::from_bits(u32::MAX).names().count(), FLAGS.len());
+    for free in [15, 26, 31] {
+        assert_eq!(Status::from_bits(1 << free).names().count(), 0);
+    }
+    let faults: Vec<_> = FLAGS
+        .iter()
+        .filter(|f| f.1 >= 8 && f.1 != 7)
+        .map(|f| f.2)
+        .collect();
+    assert_eq!(
+        set(Status::FAULTS).into_iter().collect::<Vec<_>>().len(),
+        faults.len()
+    );
+    assert!(faults.iter().all(|n| set(Status::FAULTS).contains(n)));
+    assert_eq!(Status::cell(4), Status::OK);
+    assert_eq!(Status::encoder(6), Status::OK);
     assert_eq!(
         set(Status::INVALID),
         BTreeSet::from([

@@ -271,6 +271,15 @@ struct Keywords {
     posture: Option<zmp_core::PostureConfig<f64>>,
     estimator: Option<zmp_core::EstimatorConfig<f64>>,
     observer: Option<zmp_core::ObserverConfig<f64>>,
+    fault_detection: Option<FaultToggle>,
+}
+
+/// `fault_detection=True` (the default thresholds), `False` (off) or a dict of thresholds.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum FaultToggle {
+    Flag(bool),
+    Table(zmp_core::FaultConfig<f64>),
 }
 
 /// `tangential_force="momentum_derivative"` or `"zero"`.
@@ -309,6 +318,11 @@ fn parse_config(chain: &AnyChain<f64>, kw: &Bound<'_, PyDict>) -> PyResult<Contr
         posture: kw.posture,
         estimator: kw.estimator,
         observer: kw.observer,
+        fault_detection: match kw.fault_detection {
+            Some(FaultToggle::Flag(on)) => on.then(zmp_core::FaultConfig::default),
+            Some(FaultToggle::Table(t)) => Some(t),
+            None => None,
+        },
     };
     let identity = Calibration::identity();
     if let Some(gains) = kw.calibration_gain {

@@ -3,7 +3,7 @@
 
 use super::TangentialForce;
 use crate::{
-    Calibration, Chain, Foot, ModelError, Real, estimator::EstimatorConfig,
+    Calibration, Chain, Foot, ModelError, Real, estimator::EstimatorConfig, faults::FaultConfig,
     observer::ObserverConfig, posture::PostureConfig,
 };
 
@@ -30,6 +30,8 @@ use crate::{
 /// angle_noise = 1e-5
 /// [observer]                  # disturbance observer on the momentum (crate::observer)
 /// rate = 20.0
+/// [fault_detection]           # sensor-fault detection (crate::faults); or
+/// cell_tolerance = 0.5        #   fault_detection = true / false
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
@@ -67,6 +69,14 @@ pub struct ControllerSettings<T> {
     /// The disturbance observer on the momentum balance (friction, contact compliance).
     /// Default `None`.
     pub observer: Option<ObserverConfig<T>>,
+    /// Sensor-fault detection (stuck, dead, biased, spiking cells; jumping and stale
+    /// encoders; dropped ticks). Default `None`. With serde, `true` is the default
+    /// thresholds and `false` is off, as well as a table.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "flag_or_table::deserialize")
+    )]
+    pub fault_detection: Option<FaultConfig<T>>,
 }
 
 impl<T: Real> Default for ControllerSettings<T> {
@@ -81,17 +91,19 @@ impl<T: Real> Default for ControllerSettings<T> {
             posture: None,
             estimator: None,
             observer: None,
+            fault_detection: None,
         }
     }
 }
 
 impl<T: Real> ControllerSettings<T> {
     /// The paper's law with every addition on at its defaults: the posture loop, the
-    /// estimator with `F_T` from its model, and the disturbance observer.
+    /// estimator with `F_T` from its model, the disturbance observer and fault detection.
     pub fn with_additions(mut self) -> Self {
         self.posture = Some(PostureConfig::default());
         self.estimator = Some(EstimatorConfig::default());
         self.observer = Some(ObserverConfig::default());
+        self.fault_detection = Some(FaultConfig::default());
         self.tangential_force = TangentialForce::Model;
         self
     }
@@ -102,6 +114,7 @@ impl<T: Real> ControllerSettings<T> {
         self.posture = None;
         self.estimator = None;
         self.observer = None;
+        self.fault_detection = None;
         if self.tangential_force == TangentialForce::Model {
             self.tangential_force = TangentialForce::default();
         }
@@ -110,7 +123,10 @@ impl<T: Real> ControllerSettings<T> {
 
     /// `true` if no addition is on (the paper's law).
     pub fn is_paper_law(&self) -> bool {
-        self.posture.is_none() && self.estimator.is_none() && self.observer.is_none()
+        self.posture.is_none()
+            && self.estimator.is_none()
+            && self.observer.is_none()
+            && self.fault_detection.is_none()
     }
 
     /// The full configuration for a robot with this foot (its ankle height is the default
@@ -135,6 +151,7 @@ impl<T: Real> ControllerSettings<T> {
             posture: self.posture,
             estimator: self.estimator,
             observer: self.observer,
+            fault_detection: self.fault_detection,
         }
     }
 
@@ -151,6 +168,7 @@ impl<T: Real> ControllerSettings<T> {
             posture: config.posture,
             estimator: config.estimator,
             observer: config.observer,
+            fault_detection: config.fault_detection,
         }
     }
 }
@@ -196,6 +214,9 @@ pub struct ControllerConfig<T> {
     /// The disturbance observer, if on.
     #[cfg_attr(feature = "serde", serde(default))]
     pub observer: Option<ObserverConfig<T>>,
+    /// Sensor-fault detection, if on.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub fault_detection: Option<FaultConfig<T>>,
 }
 
 impl<T: Real> ControllerConfig<T> {
@@ -221,6 +242,7 @@ impl<T: Real> ControllerConfig<T> {
             posture: s.posture,
             estimator: s.estimator,
             observer: s.observer,
+            fault_detection: s.fault_detection,
             ..self
         }
     }
@@ -265,6 +287,11 @@ pub enum ConfigError {
     Observer,
     /// `F_T` from the model needs the estimator.
     ModelNeedsEstimator,
+    /// A fault-detection threshold is not positive and finite.
+    FaultDetection,
+    /// Fault detection needs the four corners in two pairs (heel and toe) of equal `x`,
+    /// mirrored in `y`.
+    CornerPairs,
 }
 
 impl core::fmt::Display for ConfigError {
@@ -291,6 +318,12 @@ impl core::fmt::Display for ConfigError {
             Self::ModelNeedsEstimator => {
                 f.write_str("tangential_force kind \"model\" needs the estimator")
             }
+            Self::FaultDetection => {
+                f.write_str("fault detection thresholds must be finite and > 0")
+            }
+            Self::CornerPairs => f.write_str(
+                "fault detection needs the corners in two pairs of equal x (heel, toe), mirrored in y",
+            ),
         }
     }
 }
@@ -342,5 +375,59 @@ pub(super) fn validate_config<T: Real, const N: usize>(
     if cfg.observer.is_some_and(|o| !o.is_valid()) {
         return Err(ConfigError::Observer);
     }
+    if let Some(f) = cfg.fault_detection {
+        if !f.is_valid() {
+            return Err(ConfigError::FaultDetection);
+        }
+        if crate::faults::cells::pairs(chain).is_none() {
+            return Err(ConfigError::CornerPairs);
+        }
+    }
     Ok(())
+}
+
+/// `fault_detection = true | false | { ... }`: a flag for the defaults or off, or a table.
+#[cfg(feature = "serde")]
+mod flag_or_table {
+    use crate::{Real, faults::FaultConfig};
+    use core::marker::PhantomData;
+    use serde::de::{self, Deserialize, Deserializer, MapAccess, Visitor};
+
+    struct FlagOrTable<T>(PhantomData<T>);
+
+    impl<'de, T: Real + Deserialize<'de>> Visitor<'de> for FlagOrTable<T> {
+        type Value = Option<FaultConfig<T>>;
+
+        fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+            f.write_str("true, false or a table of fault-detection thresholds")
+        }
+
+        fn visit_bool<E: de::Error>(self, on: bool) -> Result<Self::Value, E> {
+            Ok(on.then(FaultConfig::default))
+        }
+
+        fn visit_none<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+
+        fn visit_unit<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+
+        fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+            d.deserialize_any(self)
+        }
+
+        fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+            FaultConfig::deserialize(de::value::MapAccessDeserializer::new(map)).map(Some)
+        }
+    }
+
+    pub fn deserialize<'de, T, D>(d: D) -> Result<Option<FaultConfig<T>>, D::Error>
+    where
+        T: Real + Deserialize<'de>,
+        D: Deserializer<'de>,
+    {
+        d.deserialize_any(FlagOrTable(PhantomData))
+    }
 }

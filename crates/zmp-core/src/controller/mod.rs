@@ -30,7 +30,11 @@
 //!   compliance) estimated from the momentum balance and cancelled:
 //!   `delta'_law = (G + d^ + k (K_Psi - K_ref)) / F_N`.
 //!
-//! With all three the tick is: estimate `(q, q_dot)`; `K_Psi`, `G`, `P_x`, `F_T` at the
+//! - [`faults`](crate::faults): sensor-fault detection; a cell not believed is replaced by
+//!   its partner, a jumping or stale encoder corrected, a dropped tick answered with the last
+//!   output.
+//!
+//! With the first three the tick is: estimate `(q, q_dot)`; `K_Psi`, `G`, `P_x`, `F_T` at the
 //! estimate; `K_ref` from the posture loop; `d^` from the observer; the law as above; then the
 //! clamp and saturation as for the paper's law, and the observer records the rate the
 //! commanded torque implies.
@@ -70,10 +74,11 @@ use config::validate_config;
 use tangential::TangentialEstimate;
 
 use crate::{
-    Chain, CopReading, JointState, Real, Status,
+    CenterOfPressure, Chain, CopReading, JointState, Real, Status,
     ankle::ankle_torque_for_point_p,
     cop::center_of_pressure,
     estimator::JointEstimator,
+    faults::FaultDetector,
     forward_kinematics,
     momentum::{angular_momentum_psi, gravity_moment, linear_momentum},
     observer::DisturbanceObserver,
@@ -150,6 +155,7 @@ pub struct MomentumController<T, const N: usize> {
     tangential: TangentialEstimate<T>,
     estimator: Option<JointEstimator<T, N>>,
     observer: Option<(DisturbanceObserver<T>, T)>,
+    faults: Option<FaultDetector<T, N>>,
 }
 
 fn finite_all<T: Real>(values: &[T]) -> bool {
@@ -177,6 +183,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             tangential: TangentialEstimate::new(config.tangential_force, config.dt),
             estimator: None,
             observer: None,
+            faults: None,
             config,
         };
         ctl.reset();
@@ -208,6 +215,9 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         if config.estimator != old.estimator || dt_changed {
             self.estimator = config.estimator.map(|e| JointEstimator::new(&e, config.dt));
         }
+        if config.fault_detection != old.fault_detection || dt_changed {
+            self.faults = self.fresh_faults();
+        }
         match (config.observer, self.observer.as_mut()) {
             (Some(o), Some((_, a))) if o == old.observer.unwrap_or(o) && !dt_changed => {
                 *a = o.coefficient(config.gain, config.dt);
@@ -227,7 +237,16 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         )
     }
 
-    /// The state carried between ticks.
+    /// A fault detector for the configuration (validated, so the corners pair up).
+    fn fresh_faults(&self) -> Option<FaultDetector<T, N>> {
+        let cfg = &self.config;
+        cfg.fault_detection
+            .and_then(|f| FaultDetector::new(&self.chain, &f, cfg.dt))
+    }
+
+    /// The state carried between ticks. (The fault detector's is not part of it: after
+    /// [`Self::set_filter_state`] it starts afresh and judges each sensor again within
+    /// its `stale_time`.)
     pub fn filter_state(&self) -> FilterState<T, N> {
         let observer = self.observer.map(|(o, _)| o);
         FilterState {
@@ -282,6 +301,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         self.tangential = TangentialEstimate::new(cfg.tangential_force, cfg.dt);
         self.estimator = cfg.estimator.map(|e| JointEstimator::new(&e, cfg.dt));
         self.observer = cfg.observer.map(|o| self.fresh_observer(&o));
+        self.faults = self.fresh_faults();
     }
 
     /// Forgets what depends on the motion (after invalid encoders).
@@ -293,11 +313,31 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         if let Some((o, _)) = self.observer.as_mut() {
             *o = DisturbanceObserver::new();
         }
+        if let Some(d) = self.faults.as_mut() {
+            d.forget_motion();
+        }
     }
 
     /// One control tick (see the module documentation). Never panics, never allocates; every
     /// output is finite.
     pub fn tick(&mut self, input: &TickInput<T, N>) -> TickOutput<T> {
+        if let Some(d) = self.faults.as_mut() {
+            if d.repeated(input) {
+                if let Some(mut held) = d.held {
+                    held.status.insert(Status::INPUT_REPEATED);
+                    return held;
+                }
+            }
+        }
+        let out = self.compute(input);
+        if let Some(d) = self.faults.as_mut() {
+            d.held = Some(out);
+        }
+        out
+    }
+
+    /// The tick but the dropped-tick check.
+    fn compute(&mut self, input: &TickInput<T, N>) -> TickOutput<T> {
         let mut status = Status::OK;
         let chain = &self.chain;
         let cfg = self.config;
@@ -314,8 +354,45 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         if !input.k_ref.is_finite() {
             status.insert(Status::INVALID_REFERENCE);
         }
-        let forces = cfg.calibration.apply(&input.corner_forces);
-        let cop = center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
+        let foot_moment = chain.foot.mass * g * chain.foot.com.x;
+        let (mut q_in, mut qd_in) = (input.q, input.qd);
+        let mut forces = cfg.calibration.apply(&input.corner_forces);
+        let mut cop = center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
+        if let Some(d) = self.faults.as_mut() {
+            // Only a loaded foot's cells are judged: readings that overflow are flagged as
+            // such, and an unloaded foot stays unloaded whatever the cells' history.
+            if joints_ok && matches!(cop, CopReading::Loaded(_)) {
+                // The first moment eq. (6) expects, sum f x = m_0 g x_0 - phi1 F_T - tau_0,
+                // with the last tick's F_T and the torque commanded over the hold.
+                let ft = d.held.map_or(T::zero(), |o| o.tangential_force);
+                let moment = input
+                    .torques
+                    .first()
+                    .filter(|t| t.is_finite())
+                    .map(|t| foot_moment - cfg.phi1 * ft - *t);
+                let s = d.screen(
+                    &input.q,
+                    &input.qd,
+                    &input.corner_forces,
+                    &forces,
+                    moment,
+                    &mut status,
+                );
+                (q_in, qd_in) = (s.q, s.qd);
+                cop = match s.safe {
+                    Some((x, normal_force)) => CopReading::Loaded(CenterOfPressure {
+                        x,
+                        y: T::zero(),
+                        normal_force,
+                    }),
+                    None if s.forces != forces => {
+                        forces = s.forces;
+                        center_of_pressure(&chain.foot, &forces, cfg.min_normal_force)
+                    }
+                    None => cop,
+                };
+            }
+        }
         match cop {
             // Finite readings that the calibration, the sum or the moments overflowed.
             CopReading::Invalid if finite_all(&input.corner_forces) => {
@@ -342,10 +419,10 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         }
 
         // The joint state: the encoders as they come, or the estimator's.
-        let (mut q, mut qd) = (input.q, input.qd);
+        let (mut q, mut qd) = (q_in, qd_in);
         let torques = torques_ok.then_some(&input.torques);
         if let Some(e) = self.estimator.as_mut() {
-            match e.update(&input.q, &input.qd, torques, cfg.dt) {
+            match e.update(&q_in, &qd_in, torques, cfg.dt) {
                 Some(estimate) => (q, qd) = estimate,
                 None => status.insert(Status::OVERFLOW),
             }
@@ -419,7 +496,6 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let gravity_hold = gravity + g * momentum_x * cfg.dt * T::lit(0.5);
         let delta_law =
             (gravity_hold + disturbance + cfg.gain * (momentum - out.momentum_reference)) / normal;
-        let foot_moment = chain.foot.mass * g * chain.foot.com.x;
         let tangential = match model_tangential {
             // eq. (6) at the law's point, tau = m_0 g x_0 - phi1 F_T - F_N delta', with
             // F_T = f0 + c tau: tau = (m_0 g x_0 - phi1 f0 - F_N delta') / (1 + phi1 c).

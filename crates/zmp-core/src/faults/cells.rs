@@ -1,0 +1,187 @@
+//! The corner cells' checks: pair agreement isolated by the model, and stuck readings (see
+//! the [module above](super) for the derivation).
+
+use super::FaultConfig;
+use crate::{Chain, Real, Status};
+
+/// The corners as two pairs `(a, b)` of the same `x` (within 1% of the sole's length),
+/// opposite in `y`, the two pairs at different `x`; `None` if the corners do not form such
+/// pairs.
+pub fn pairs<T: Real, const N: usize>(chain: &Chain<T, N>) -> Option<[(usize, usize); 2]> {
+    let c = &chain.foot.corners;
+    let tol = chain.foot.sole.length() * T::lit(0.01);
+    let mirror = |a: usize, b: usize| match (c.get(a), c.get(b)) {
+        (Some(p), Some(q)) => (p.y > T::zero()) != (q.y > T::zero()) && (p.x - q.x).abs() <= tol,
+        _ => false,
+    };
+    // Corner 0 pairs with exactly one corner; the other two must pair with each other.
+    let mut partners = (1..4).filter(|&j| mirror(0, j));
+    let p = partners.next()?;
+    if partners.next().is_some() {
+        return None;
+    }
+    let mut rest = (1..4).filter(|&j| j != p);
+    let (a, b) = (rest.next()?, rest.next()?);
+    let apart = match (c.first(), c.get(a)) {
+        (Some(z), Some(q)) => (z.x - q.x).abs() > tol,
+        _ => false,
+    };
+    (mirror(a, b) && apart).then_some([(0, p), (a, b)])
+}
+
+/// The reading of cell `k` (0 for an index out of range, which the pairs never give).
+fn at<T: Real>(f: &[T; 4], k: usize) -> T {
+    f.get(k).copied().unwrap_or(T::zero())
+}
+
+/// What the checks remember of one cell.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+struct Cell {
+    /// Ticks the cell has held its reading while another's changed.
+    unchanged: u16,
+    /// Ticks of plausible readings it still needs before it is believed (0: believed).
+    clear: u16,
+}
+
+/// What the cell checks remember from tick to tick, and the constants they need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellMonitor<T> {
+    pairs: [(usize, usize); 2],
+    /// `x` of each corner relative to the ankle, m.
+    x: [T; 4],
+    /// `x_p / l²` of each pair, 1/m (the weight of the moment residual).
+    lever: [T; 2],
+    /// The weight `M g` of the whole leg, N.
+    weight: T,
+    tolerance: T,
+    relative: T,
+    stale_ticks: u16,
+    clear_ticks: u16,
+    /// The last raw readings.
+    previous: Option<[T; 4]>,
+    cells: [Cell; 4],
+}
+
+impl<T: Real> CellMonitor<T> {
+    /// The monitor for `chain`'s foot; `None` if its corners do not form two pairs.
+    pub fn new<const N: usize>(
+        chain: &Chain<T, N>,
+        config: &FaultConfig<T>,
+        stale_ticks: u16,
+        clear_ticks: u16,
+    ) -> Option<Self> {
+        let pairs = pairs(chain)?;
+        let x = chain.foot.corners.map(|c| c.x);
+        let l2 = x.iter().fold(T::zero(), |a, &v| a + v * v) * T::lit(0.25);
+        let lever = pairs.map(|(a, b)| (at(&x, a) + at(&x, b)) * T::lit(0.5) / l2);
+        Some(Self {
+            pairs,
+            x,
+            lever,
+            weight: chain.total_mass() * chain.gravity,
+            tolerance: config.cell_tolerance,
+            relative: config.cell_relative,
+            stale_ticks,
+            clear_ticks,
+            previous: None,
+            cells: [Cell::default(); 4],
+        })
+    }
+
+    /// Screens the `raw` and calibrated readings `f` (N, finite). `moment` is the model's
+    /// `sum f x` of eq. (6), N m. Returns the forces to use (an excluded cell replaced by
+    /// its partner) and, in safe mode, the model's `(CoP x, F_N)`.
+    pub fn screen(
+        &mut self,
+        raw: &[T; 4],
+        f: &[T; 4],
+        moment: Option<T>,
+        status: &mut Status,
+    ) -> ([T; 4], Option<(T, T)>) {
+        // Stuck: a loaded cell bit-identical while another cell changed.
+        let previous = self.previous.unwrap_or(*raw);
+        self.previous = Some(*raw);
+        let changed = [0, 1, 2, 3].map(|k| at(raw, k) != at(&previous, k));
+        let any_changed = changed.iter().any(|&c| c);
+        let mut suspect = [false; 4];
+        let cells = self.cells.iter_mut().zip(&changed).zip(f);
+        for (((cell, &changed), &f), suspect) in cells.zip(suspect.iter_mut()) {
+            if changed {
+                cell.unchanged = 0;
+            } else if any_changed && f > T::zero() {
+                cell.unchanged = cell.unchanged.saturating_add(1);
+            }
+            if cell.unchanged >= self.stale_ticks {
+                *suspect = true;
+                status.insert(Status::CELL_STUCK);
+            }
+        }
+
+        // Implausible: a pair that disagrees; the model's residuals say which cell.
+        let total = f.iter().fold(T::zero(), |a, &v| a + v);
+        let first_moment = f
+            .iter()
+            .zip(&self.x)
+            .fold(T::zero(), |a, (&f, &x)| a + f * x);
+        let moment_residual = moment.map(|m| first_moment - m).filter(|r| r.is_finite());
+        for (&(a, b), &lever) in self.pairs.iter().zip(&self.lever) {
+            let (fa, fb) = (at(f, a), at(f, b));
+            let diff = fa - fb;
+            if diff.abs() <= self.tolerance + self.relative * (fa + fb) * T::lit(0.5) {
+                continue;
+            }
+            let out = |k: usize| {
+                suspect.get(k).copied().unwrap_or(false)
+                    || self.cells.get(k).is_some_and(|c| c.clear > 0)
+            };
+            // One of the pair already out: it is the faulty one. Otherwise the model decides.
+            let blame = match (out(a), out(b)) {
+                (true, false) => a,
+                (false, true) => b,
+                _ => {
+                    let along =
+                        (total - self.weight) + moment_residual.map_or(T::zero(), |r| r * lever);
+                    if diff * along > T::zero() { a } else { b }
+                }
+            };
+            if let Some(s) = suspect.get_mut(blame) {
+                *s = true;
+            }
+            status.insert(Status::CELL_IMPLAUSIBLE);
+        }
+
+        for (cell, &suspect) in self.cells.iter_mut().zip(&suspect) {
+            cell.clear = if suspect {
+                self.clear_ticks
+            } else {
+                cell.clear.saturating_sub(1)
+            };
+        }
+        let mut used = *f;
+        let mut safe = false;
+        let believed = |k: usize| self.cells.get(k).is_some_and(|c| c.clear == 0);
+        for &(a, b) in &self.pairs {
+            for (k, partner) in [(a, b), (b, a)] {
+                if believed(k) {
+                    continue;
+                }
+                status.insert(Status::cell(k));
+                if !believed(partner) {
+                    safe = true;
+                } else if let Some(u) = used.get_mut(k) {
+                    *u = at(f, partner);
+                    status.insert(Status::CELLS_DEGRADED);
+                }
+            }
+        }
+        if !safe {
+            return (used, None);
+        }
+        // No lever arm left in x: the weight and eq. (6).
+        status.remove(Status::CELLS_DEGRADED);
+        status.insert(Status::SAFE_MODE);
+        let x = moment.map_or(T::zero(), |m| m / self.weight);
+        let x = if x.is_finite() { x } else { T::zero() };
+        (used, Some((x, self.weight)))
+    }
+}
