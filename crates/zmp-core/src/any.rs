@@ -246,6 +246,14 @@ impl<T: Real> AnyController<T> {
         }))
     }
 
+    /// [`MomentumController::joint_state`], padded with zeros to [`MAX_LINKS`] joints.
+    pub fn joint_state(&self) -> ([T; MAX_LINKS], [T; MAX_LINKS]) {
+        any_n!(self, c => {
+            let (q, qd) = c.joint_state();
+            (padded(&q), padded(&qd))
+        })
+    }
+
     /// The model the controller uses.
     pub fn chain(&self) -> AnyChain<T> {
         map_any_n!(self, c => *c.chain())

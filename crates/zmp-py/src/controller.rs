@@ -234,7 +234,10 @@ impl StepResult {
 ///   posture (`x_ref` m, `rate` 1/s: K_ref from the lean), estimator (`angle_noise` rad,
 ///   `acceleration_noise` rad/s²: the joint state from the dynamics, which then needs the
 ///   `torques` of `step`/`run`), observer (`rate` 1/s: the disturbance observer);
-///   tangential_force="model" takes F_T from the estimator's dynamics.
+///   tangential_force="model" takes F_T from the estimator's dynamics;
+/// - fault_detection: True (the default thresholds), False/None (off) or a dict of
+///   thresholds (`cell_tolerance` N, `cell_relative`, `stale_time` s, `clear_time` s,
+///   `max_angle_step` rad, `stale_motion` rad, `rate_cutoff` Hz): sensor-fault detection.
 ///
 /// A refused configuration raises `zmp.ConfigError`, naming the keyword (a refused model
 /// `zmp.ModelError`).
@@ -450,6 +453,10 @@ impl MomentumController {
             d.set_item("posture", pythonize::pythonize(py, &c.posture)?)?;
             d.set_item("estimator", pythonize::pythonize(py, &c.estimator)?)?;
             d.set_item("observer", pythonize::pythonize(py, &c.observer)?)?;
+            d.set_item(
+                "fault_detection",
+                pythonize::pythonize(py, &c.fault_detection)?,
+            )?;
             Ok(d)
         })
     }

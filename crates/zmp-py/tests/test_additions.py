@@ -71,3 +71,27 @@ def test_pickle_keeps_every_filter():
         np.testing.assert_array_equal(a[k], b[k])
     fresh = zmp.MomentumController(zmp.Leg.desktop(), **ALL).run(q, qd, f, 0.001, torques=tau)
     assert not np.array_equal(fresh["momentum"], a["momentum"])
+
+
+def test_fault_detection_from_python():
+    """``fault_detection`` takes True, False or a dict; a dead cell (its partner reads 2.5 N)
+    is excluded after the contact has settled, and its partner stands in for it."""
+    leg = zmp.Leg.desktop()
+    assert zmp.MomentumController(leg, fault_detection=False).config["fault_detection"] is None
+    on = zmp.MomentumController(leg, fault_detection=True)
+    assert on.config["fault_detection"]["stale_time"] == 0.015
+    tuned = zmp.MomentumController(leg, fault_detection={"cell_tolerance": 0.3})
+    assert tuned.config["fault_detection"]["cell_tolerance"] == 0.3
+    assert zmp.MomentumController.from_config(leg, tuned.config).config == tuned.config
+    with pytest.raises(zmp.ConfigError):
+        zmp.MomentumController(leg, fault_detection={"stale_time": -1.0})
+    q, qd, f, _ = trajectory(60)
+    rng = np.random.default_rng(5)
+    f = f + rng.normal(0.0, 0.01, f.shape)
+    f[40:, 1] = 0.0
+    run = on.run(q, qd, f, 0.0)
+    flags = run["status"]
+    dead = int(zmp.Status.CELL1_EXCLUDED)
+    assert not np.any(flags[:40] & dead) and np.all(flags[40:] & dead)
+    # The partner (cell 0) stands in: F_N as if the cell were alive.
+    np.testing.assert_allclose(run["normal_force"][40:], 2 * f[40:, 0] + f[40:, 2] + f[40:, 3])

@@ -107,7 +107,7 @@ def test_builtins_are_listed_and_run():
     names = [n for n, _ in zmp.builtin_scenarios()]
     assert names == [
         "zmp-sawtooth", "momentum-zero", "taps", "momentum-step", "stiff-ankle-baseline", "leg3-swing",
-        "long-stand",
+        "long-stand", "sensor-faults",
     ]
 
 

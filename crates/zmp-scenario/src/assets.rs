@@ -19,6 +19,7 @@ pub const SCENARIOS: &[Asset] = &[
     zmp_sim::embed!("../builtin/scenarios", "stiff-ankle-baseline", "toml"),
     zmp_sim::embed!("../builtin/scenarios", "leg3-swing", "toml"),
     zmp_sim::embed!("../builtin/scenarios", "long-stand", "toml"),
+    zmp_sim::embed!("../builtin/scenarios", "sensor-faults", "toml"),
 ];
 
 /// The scenario `zmp run` runs without an argument.

@@ -44,6 +44,7 @@
 pub mod builtin;
 pub mod config;
 mod error;
+mod faults;
 pub mod model;
 mod sample;
 pub mod sensors;
@@ -53,8 +54,8 @@ mod world;
 
 pub use builtin::ResolvedModel;
 pub use config::{
-    AnkleControl, Disturbance, EncoderConfig, FallConfig, FsrConfig, GroundConfig, JointConfig,
-    MotorConfig, SensorConfig, ServoConfig, SimConfig, Waveform, ZmpMode,
+    AnkleControl, Disturbance, EncoderConfig, FallConfig, FaultKind, FsrConfig, GroundConfig,
+    JointConfig, MotorConfig, SensorConfig, SensorFault, ServoConfig, SimConfig, Waveform, ZmpMode,
 };
 pub use error::SimError;
 pub use model::RobotModel;

@@ -161,6 +161,26 @@ pub enum EventKind {
         /// What saturated.
         source: String,
     },
+    /// Injected fault `index` started: `fault` its kind (`cell_dead`, ...), `sensor` what it
+    /// hits (`fsr_<k>`, `<joint>_encoder`, `all`). The samples carry the faulty reading beside
+    /// the truth (`corner_raw` and `corner_force_true`, a joint's `angle` and `angle_true`).
+    FaultStart {
+        /// Index in `SimConfig::faults`.
+        index: usize,
+        /// The kind.
+        fault: String,
+        /// The sensor.
+        sensor: String,
+    },
+    /// Injected fault `index` ended.
+    FaultEnd {
+        /// Index in `SimConfig::faults`.
+        index: usize,
+        /// The kind.
+        fault: String,
+        /// The sensor.
+        sensor: String,
+    },
 }
 
 /// A timed event.

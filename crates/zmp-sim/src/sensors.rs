@@ -136,6 +136,11 @@ impl Encoder {
         }
     }
 
+    /// Counts per rad.
+    pub fn counts_per_rad(&self) -> f64 {
+        self.counts_per_rad
+    }
+
     /// The measured `(angle, rate)` for the true angle and rate, sampled every `dt` s.
     pub fn read(&mut self, angle: f64, rate: f64, dt: f64) -> (f64, f64) {
         if self.ideal {

@@ -234,3 +234,127 @@ fn the_controller_table_is_zmp_cores_settings() {
         "controller.tangential_force.cutoff"
     );
 }
+
+/// Each kind of injected fault takes the fields it needs and no others: a missing or
+/// misplaced one names the entry and the field; an unknown joint is named.
+#[test]
+fn fault_entries_are_checked() {
+    let parse = |toml: &str| toml::from_str::<SimConfig>(toml).map_err(|e| e.to_string());
+    let refused = |toml: &str, why: &str| {
+        let config = parse(toml).unwrap();
+        let err = error_of(config);
+        assert_eq!(field_of(&err), "faults[0]", "{err}");
+        assert!(err.to_string().contains(why), "{err} lacks {why}");
+    };
+    refused(
+        "[[faults]]\nkind = \"cell_dead\"\nstart = 1.0",
+        "needs `cell`",
+    );
+    refused(
+        "[[faults]]\nkind = \"cell_dead\"\ncell = 4\nstart = 1.0",
+        "needs `cell`",
+    );
+    refused(
+        "[[faults]]\nkind = \"cell_dead\"\ncell = 1\nstart = 1.0\njoint = \"knee\"",
+        "takes no `joint`",
+    );
+    refused(
+        "[[faults]]\nkind = \"cell_bias\"\ncell = 1\nstart = 1.0",
+        "`amplitude`",
+    );
+    refused(
+        "[[faults]]\nkind = \"cell_spikes\"\ncell = 1\nstart = 1.0\namplitude = 5.0",
+        "`rate`",
+    );
+    refused(
+        "[[faults]]\nkind = \"encoder_stale\"\nstart = 1.0",
+        "needs `joint`",
+    );
+    refused(
+        "[[faults]]\nkind = \"encoder_jump\"\njoint = \"knee\"\nstart = 1.0",
+        "`counts`",
+    );
+    refused(
+        "[[faults]]\nkind = \"cell_dead\"\ncell = 1\nstart = 2.0\nend = 1.0",
+        "end after",
+    );
+    assert!(parse("[[faults]]\nkind = \"cell_gone\"\ncell = 1\nstart = 1.0").is_err());
+    assert!(parse("[[faults]]\nkind = \"cell_dead\"\ncell = 1\nstart = 1.0\nwhen = 2").is_err());
+    let mut config = common::leg();
+    config.faults = parse("[[faults]]\nkind = \"encoder_stale\"\njoint = \"hip\"\nstart = 1.0")
+        .unwrap()
+        .faults;
+    assert!(matches!(error_of(config), SimError::MissingJoint { name, .. } if name == "hip"));
+}
+
+/// The injected faults change exactly the readings they name, over their window: a dead
+/// cell reads 0, a stuck one its reading at the start, a bias adds its amplitude (ideal
+/// sensors, so the truth is the reading otherwise), a stale encoder holds, a jump adds its
+/// counts, and a dropped tick repeats every reading; each window has its two events.
+#[test]
+fn injected_faults_change_exactly_their_readings() {
+    let mut config = common::leg();
+    config.duration = 0.3;
+    config.sensors.ideal = true;
+    let fault = |toml: &str| toml::from_str::<zmp_sim::SensorFault>(toml).unwrap();
+    config.faults = vec![
+        fault("kind = \"cell_dead\"\ncell = 0\nstart = 0.05\nend = 0.1"),
+        fault("kind = \"cell_stuck\"\ncell = 1\nstart = 0.05\nend = 0.1"),
+        fault("kind = \"cell_bias\"\ncell = 2\nstart = 0.05\nend = 0.1\namplitude = 0.7"),
+        fault("kind = \"encoder_stale\"\njoint = \"knee\"\nstart = 0.15\nend = 0.2"),
+        fault("kind = \"encoder_jump\"\njoint = \"ankle\"\nstart = 0.15\nend = 0.2\ncounts = 100"),
+        fault("kind = \"dropped_tick\"\nstart = 0.25"),
+    ];
+    config.joint_mut("knee").servo.reference = Some(Waveform::Sine {
+        amplitude: 0.2,
+        frequency: 2.0,
+        phase: 0.0,
+        offset: 0.0,
+    });
+    let out = Simulation::new(config).unwrap().run();
+    let within = |t: f64, a: f64, b: f64| t >= a - 1e-9 && t < b - 1e-9;
+    let stuck_at = out
+        .samples
+        .iter()
+        .find(|s| within(s.time, 0.05, 0.1))
+        .unwrap()
+        .corner_raw[1];
+    for (i, s) in out.samples.iter().enumerate() {
+        if within(s.time, 0.05, 0.1) {
+            assert_eq!(s.corner_raw[0], 0.0);
+            assert_eq!(s.corner_raw[1], stuck_at);
+            assert!((s.corner_raw[2] - s.corner_force_true[2] - 0.7).abs() < 1e-9);
+        } else if !within(s.time, 0.25, 0.251) {
+            assert_eq!(s.corner_raw, s.corner_force_true, "t = {}", s.time);
+        }
+        let jump = s.joints[0].angle - s.joints[0].angle_true;
+        if within(s.time, 0.15, 0.2) {
+            let first = out
+                .samples
+                .iter()
+                .find(|s| within(s.time, 0.15, 0.2))
+                .unwrap();
+            assert_eq!(s.joints[1].angle, first.joints[1].angle);
+            let counts = 100.0 * std::f64::consts::TAU / 204_800.0;
+            assert!((jump - counts).abs() < 1e-12, "{jump}");
+        } else if !within(s.time, 0.25, 0.251) {
+            assert_eq!(jump, 0.0);
+        }
+        if within(s.time, 0.25, 0.251) {
+            let before = &out.samples[i - 1];
+            assert_eq!(s.corner_raw, before.corner_raw);
+            assert_eq!(s.joints[1].angle, before.joints[1].angle);
+        }
+    }
+    let edges = out
+        .events
+        .iter()
+        .filter(|e| {
+            matches!(
+                e.kind,
+                zmp_sim::EventKind::FaultStart { .. } | zmp_sim::EventKind::FaultEnd { .. }
+            )
+        })
+        .count();
+    assert_eq!(edges, 12, "{:?}", out.events);
+}

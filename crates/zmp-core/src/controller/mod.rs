@@ -156,6 +156,8 @@ pub struct MomentumController<T, const N: usize> {
     estimator: Option<JointEstimator<T, N>>,
     observer: Option<(DisturbanceObserver<T>, T)>,
     faults: Option<FaultDetector<T, N>>,
+    /// The joint state the last tick used, `(q, q_dot)` (rad, rad/s).
+    joints: ([T; N], [T; N]),
 }
 
 fn finite_all<T: Real>(values: &[T]) -> bool {
@@ -184,6 +186,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             estimator: None,
             observer: None,
             faults: None,
+            joints: ([T::zero(); N], [T::zero(); N]),
             config,
         };
         ctl.reset();
@@ -242,6 +245,14 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let cfg = &self.config;
         cfg.fault_detection
             .and_then(|f| FaultDetector::new(&self.chain, &f, cfg.dt))
+    }
+
+    /// The joint angles (rad) and rates (rad/s) the last tick used: the encoders' readings
+    /// after fault detection (a jump absorbed, a stale count dead-reckoned) and the
+    /// estimator, if on. A host's joint servos can read them instead of the raw encoders, so
+    /// a sensor fault does not reach them either. Zero before the first valid tick.
+    pub fn joint_state(&self) -> ([T; N], [T; N]) {
+        self.joints
     }
 
     /// The state carried between ticks. (The fault detector's is not part of it: after
@@ -427,6 +438,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                 None => status.insert(Status::OVERFLOW),
             }
         }
+        self.joints = (q, qd);
         let state = forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd));
         // `F_T = f0 + c tau_0` from the model (TangentialForce::Model).
         let mut model_tangential = None;

@@ -53,13 +53,18 @@ pub struct CellMonitor<T> {
     lever: [T; 2],
     /// The weight `M g` of the whole leg, N.
     weight: T,
+    /// The largest change of one cell's reading in one tick, N: a quarter of the weight.
+    max_step: T,
     tolerance: T,
     relative: T,
     stale_ticks: u16,
     clear_ticks: u16,
-    /// The last raw readings.
+    /// The last raw readings, and the last calibrated ones (N).
     previous: Option<[T; 4]>,
+    previous_force: Option<[T; 4]>,
     cells: [Cell; 4],
+    /// Ticks before the checks start: the contact settles after the foot is first loaded.
+    settling: u16,
 }
 
 impl<T: Real> CellMonitor<T> {
@@ -79,12 +84,15 @@ impl<T: Real> CellMonitor<T> {
             x,
             lever,
             weight: chain.total_mass() * chain.gravity,
+            max_step: chain.total_mass() * chain.gravity * T::lit(0.25),
             tolerance: config.cell_tolerance,
             relative: config.cell_relative,
             stale_ticks,
             clear_ticks,
             previous: None,
+            previous_force: None,
             cells: [Cell::default(); 4],
+            settling: clear_ticks,
         })
     }
 
@@ -98,9 +106,18 @@ impl<T: Real> CellMonitor<T> {
         moment: Option<T>,
         status: &mut Status,
     ) -> ([T; 4], Option<(T, T)>) {
-        // Stuck: a loaded cell bit-identical while another cell changed.
+        // Stuck: a loaded cell bit-identical while another cell changed. A spike: a change of
+        // more than a quarter of the weight in one tick (the partner of an excluded cell has
+        // no other check).
         let previous = self.previous.unwrap_or(*raw);
+        let previous_force = self.previous_force.unwrap_or(*f);
         self.previous = Some(*raw);
+        self.previous_force = Some(*f);
+        if self.settling > 0 {
+            // The first `clear_time` of load: the contact settles, nothing is judged.
+            self.settling -= 1;
+            return (*f, None);
+        }
         let changed = [0, 1, 2, 3].map(|k| at(raw, k) != at(&previous, k));
         let any_changed = changed.iter().any(|&c| c);
         let mut suspect = [false; 4];
@@ -114,6 +131,12 @@ impl<T: Real> CellMonitor<T> {
             if cell.unchanged >= self.stale_ticks {
                 *suspect = true;
                 status.insert(Status::CELL_STUCK);
+            }
+        }
+        for ((suspect, &f), &before) in suspect.iter_mut().zip(f).zip(&previous_force) {
+            if (f - before).abs() > self.max_step {
+                *suspect = true;
+                status.insert(Status::CELL_IMPLAUSIBLE);
             }
         }
 

@@ -33,6 +33,7 @@
 //! - **A dropped tick**: every reading bit-identical to the last tick's means the controller
 //!   got no new data; it repeats its last output (the torque is held) and updates nothing.
 //!
+//! The cell checks start `clear_time` after the foot is first loaded (the contact settles).
 //! Each fault and each fallback has its flag in [`Status`], and every excluded cell and
 //! distrusted encoder its own bit ([`Status::cell`], [`Status::encoder`]). A sensor comes
 //! back when it has read plausibly for `clear_time`.

@@ -192,6 +192,7 @@ class MomentumController:
         posture: Optional[Dict[str, float]] = ...,
         estimator: Optional[Dict[str, float]] = ...,
         observer: Optional[Dict[str, float]] = ...,
+        fault_detection: Union[bool, Dict[str, float], None] = ...,
     ) -> None: ...
     @staticmethod
     def from_config(leg: Leg, config: Dict[str, Any]) -> MomentumController:

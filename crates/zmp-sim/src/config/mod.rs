@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 use zmp_core::{ControllerSettings, TangentialForce};
 
 pub mod control;
+pub mod faults;
 mod joint_limits;
 pub mod joints;
 pub mod scene;
@@ -29,6 +30,7 @@ pub mod sensors;
 pub mod waveform;
 
 pub use control::{AnkleControl, ZmpMode};
+pub use faults::{FaultKind, SensorFault};
 pub use joints::{JointConfig, MotorConfig, ServoConfig};
 pub use scene::{Disturbance, FallConfig, GroundConfig};
 pub use sensors::{EncoderConfig, FsrConfig, SensorConfig};
@@ -75,6 +77,8 @@ pub struct SimConfig {
     pub disturbances: Vec<Disturbance>,
     /// Fall detection.
     pub fall: FallConfig,
+    /// Sensor faults to inject (`[[sim.faults]]`, see [`faults`]). Default none.
+    pub faults: Vec<SensorFault>,
 }
 
 impl Default for SimConfig {
@@ -94,6 +98,7 @@ impl Default for SimConfig {
             k_ref: Waveform::default(),
             disturbances: Vec::new(),
             fall: FallConfig::default(),
+            faults: Vec::new(),
         }
     }
 }
@@ -236,6 +241,9 @@ impl SimConfig {
         non_negative("fall.unloaded_force", self.fall.unloaded_force)?;
         non_negative("fall.unloaded_time", self.fall.unloaded_time)?;
         positive("fall.pitch_limit", self.fall.pitch_limit)?;
+        for (i, fault) in self.faults.iter().enumerate() {
+            fault.check(&format!("faults[{i}]"))?;
+        }
         Ok(())
     }
 }

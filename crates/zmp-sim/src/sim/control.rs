@@ -11,8 +11,8 @@
 //!   (`tau = m_0 g x_0 - F_N p`, with `F_T = 0`), a stiff PID servo, an open-loop torque or
 //!   zero. Outside the law and ZMP modes the logged `zmp_command` is the ZMP the torque
 //!   produces (eq. 5 inverted).
-//! - **Joints above the ankle**: each a PID servo ([`Servo`]) on its encoder following its
-//!   reference, `tau = kp e + ki int e dt + kd (qd_ref - qd)` with `e = q_ref - q`.
+//! - **Joints above the ankle**: each a PID servo ([`Servo`]) on its encoder (with fault
+//!   detection on, on the controller's screened joint state) following its reference, `tau = kp e + ki int e dt + kd (qd_ref - qd)` with `e = q_ref - q`.
 
 use zmp_core::any::MAX_LINKS;
 use zmp_core::{
@@ -94,15 +94,26 @@ impl Simulation {
         let dof = self.motors.len();
         let mut q = [0.0; MAX_LINKS];
         let mut qd = [0.0; MAX_LINKS];
-        for (j, joint) in s.joints.iter_mut().enumerate().take(dof) {
-            (q[j], qd[j]) = self.encoders[j].read(joint.angle_true, joint.rate_true, dt);
-            joint.angle = q[j];
-            joint.rate = qd[j];
+        self.faults.update(t, &mut self.events);
+        for (j, joint) in s.joints.iter().enumerate().take(dof) {
+            let encoder = &mut self.encoders[j];
+            let seen = self
+                .faults
+                .encoder_angle(j, joint.angle_true, encoder.counts_per_rad());
+            (q[j], qd[j]) = encoder.read(seen, joint.rate_true, dt);
         }
         for (k, (fsr, edge)) in self.fsrs.iter_mut().zip(&mut self.fsr_edges).enumerate() {
             let (raw, saturated) = fsr.read(s.corner_force_true[k], &mut self.rng);
             s.corner_raw[k] = raw;
             edge.update(saturated, t, FSR_SOURCES[k], &mut self.events);
+        }
+        self.faults
+            .cells(&mut s.corner_raw, self.config.sensors.fsr.range, dt);
+        self.faults
+            .readings(&mut q[..dof], &mut qd[..dof], &mut s.corner_raw);
+        for (j, joint) in s.joints.iter_mut().enumerate().take(dof) {
+            joint.angle = q[j];
+            joint.rate = qd[j];
         }
         let config = *self.controller.config();
         s.corner_force = config.calibration.apply(&s.corner_raw);
@@ -123,6 +134,13 @@ impl Simulation {
         s.normal_force = out.normal_force;
         s.tangential_force = out.tangential_force;
         s.status = out.status.bits();
+        // With fault detection on, the servos read the joint state the controller screened (a
+        // stale or jumping encoder would otherwise drive them too).
+        let (q, qd) = if config.fault_detection.is_some() {
+            self.controller.joint_state()
+        } else {
+            (q, qd)
+        };
 
         let foot = *self.chain.foot();
         let g = self.config.gravity;

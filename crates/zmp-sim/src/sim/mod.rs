@@ -32,6 +32,7 @@ use zmp_core::any::{AnyChain, AnyController, MAX_LINKS};
 
 use crate::SimError;
 use crate::config::{AnkleControl, SimConfig};
+use crate::faults::Faults;
 use crate::model::RobotModel;
 use crate::sample::{Event, EventKind, Sample, SimOutput};
 use crate::sensors::{Encoder, Fsr, Motor, Rng};
@@ -83,6 +84,7 @@ pub struct Simulation {
     law_edge: Edge,
     fsr_edges: [Edge; 4],
     last: Sample,
+    faults: Faults,
 }
 
 impl Simulation {
@@ -117,6 +119,13 @@ impl Simulation {
         let chain = model.any_chain(config.gravity)?;
         let dof = model.dof();
         config.validate_for(&model)?;
+        let faults = Faults::new(
+            &config.faults,
+            config.dt,
+            config.duration,
+            config.seed,
+            |name| model.joint_index(name),
+        )?;
         let joint_cfgs: Vec<_> = model.joints.iter().map(|j| config.joint(&j.name)).collect();
 
         let dt = config.dt;
@@ -237,6 +246,7 @@ impl Simulation {
             motor_edges,
             law_edge: Edge::default(),
             fsr_edges: Default::default(),
+            faults,
             last: Sample::default(),
             model,
             config,
