@@ -7,7 +7,9 @@
 //! at 1 kHz. Each iteration runs one tick on the next input of the sequence (cycling), so
 //! the branch predictor and the `F_T` filter see a realistic stream, not one repeated value.
 //!
-//! `cargo bench -p zmp-benches --bench controller`. Parts:
+//! `cargo bench -p zmp-benches --bench controller`. `tick` is the paper's law alone,
+//! `tick_additions` the tick with every addition on (posture loop, estimator with `F_T` from
+//! the model, disturbance observer), the configuration the firmware measures. Parts:
 //! - `cop`: calibration and centre of pressure from the four cells;
 //! - `k_estimate`: forward kinematics from `(q, qd)` and `K_Psi` (`angular_momentum_psi`);
 //! - `sin_cos`: the one trig call, `Real::sin_cos_rad` (two per tick for the leg: std/libm
@@ -78,6 +80,12 @@ fn bench_type<T: Real>(c: &mut Criterion, ty: &str) {
 
     let mut ctl = MomentumController::new(chain, config).expect("valid leg and configuration");
     cycle(c, &format!("tick/{ty}"), &inputs, |input| ctl.tick(input));
+
+    let additions = config.with_additions();
+    let mut ctl = MomentumController::new(chain, additions).expect("valid leg and configuration");
+    cycle(c, &format!("tick_additions/{ty}"), &inputs, |input| {
+        ctl.tick(input)
+    });
 
     let calibration = Calibration::<T>::identity();
     let min = config.min_normal_force;
