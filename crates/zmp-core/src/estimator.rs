@@ -45,8 +45,9 @@
 use crate::{
     Chain, ChainState, Real,
     dynamics::{driven_momentum_rate, linear_momentum_rate, mass_matrix_and_bias_at},
+    ldl::Ldl,
 };
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
 /// The estimator's settings: the noise levels that set its gains. With the `serde` feature
 /// every field may be left out, and an empty table (`[estimator]`) turns it on at its
@@ -118,32 +119,6 @@ pub fn steady_state_gains<T: Real>(lambda: T) -> Option<(T, T)> {
     Some((alpha, beta))
 }
 
-/// The lower factor `L` of `M = L L'` by the Cholesky–Banachiewicz recursion,
-/// `L_ij = (M_ij - sum_{k<j} L_ik L_jk) / L_jj`, `L_ii = sqrt(M_ii - sum_{k<i} L_ik²)`;
-/// `None` if a pivot is not positive and finite (`M` not positive definite, or overflowed). Written out rather than
-/// nalgebra's `cholesky()` and triangular solves (26 fewer instructions per M4F tick).
-#[allow(clippy::indexing_slicing)] // indices below N by the loop bounds
-fn cholesky<T: Real, const N: usize>(m: &SMatrix<T, N, N>) -> Option<SMatrix<T, N, N>> {
-    let mut l = SMatrix::<T, N, N>::zeros();
-    for i in 0..N {
-        for j in 0..=i {
-            let mut sum = m[(i, j)];
-            for k in 0..j {
-                sum -= l[(i, k)] * l[(j, k)];
-            }
-            if i == j {
-                if !sum.is_finite() || sum <= T::zero() {
-                    return None;
-                }
-                l[(i, i)] = sum.sqrt();
-            } else {
-                l[(i, j)] = sum / l[(j, j)];
-            }
-        }
-    }
-    Some(l)
-}
-
 /// The largest innovation `|q_enc - q-|` the filter corrects, rad: a larger one is no noise
 /// but a jump (a glitch, a re-homed encoder, a restart), and the filter restarts from the
 /// encoders instead of carrying the jump into its rate for many ticks.
@@ -156,10 +131,10 @@ pub(crate) struct JointEstimator<T, const N: usize> {
     beta_over_dt: T,
     /// The estimate `(q^, q_dot^)`, if the filter has started.
     pub(crate) estimate: Option<([T; N], [T; N])>,
-    /// The lower Cholesky factor `L` of `M(q^) = L L'` (`None` if `M` is not positive
-    /// definite) and `b(q^, q_dot^)` at the estimate, for the next prediction: factored once
-    /// per tick, solved up to three times.
-    model: (Option<SMatrix<T, N, N>>, SVector<T, N>),
+    /// The factor `L D L'` of `M(q^)` (`None` if `M` is not positive definite) and
+    /// `b(q^, q_dot^)` at the estimate, for the next prediction: factored once per tick,
+    /// solved up to three times.
+    model: (Option<Ldl<T, N>>, SVector<T, N>),
 }
 
 impl<T: Real, const N: usize> JointEstimator<T, N> {
@@ -233,28 +208,10 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
         self.solve(SVector::from(*tau) - self.model.1)
     }
 
-    /// `M^-1 rhs` by the stored factor: `L y = rhs`, then `L' x = y`; `None` without a
-    /// factor or for a result that is not finite.
-    #[allow(clippy::indexing_slicing)] // indices below N by the loop bounds
+    /// `M^-1 rhs` by the stored factor; `None` without a factor or for a result that is not
+    /// finite.
     fn solve(&self, rhs: SVector<T, N>) -> Option<[T; N]> {
-        let l = self.model.0.as_ref()?;
-        let mut x = rhs;
-        // Forward, L y = rhs, then back, L' x = y, in place.
-        for i in 0..N {
-            for k in 0..i {
-                let d = l[(i, k)] * x[k];
-                x[i] -= d;
-            }
-            x[i] /= l[(i, i)];
-        }
-        for i in (0..N).rev() {
-            for k in (i + 1)..N {
-                let d = l[(k, i)] * x[k];
-                x[i] -= d;
-            }
-            x[i] /= l[(i, i)];
-        }
-        let x: [T; N] = x.into();
+        let x: [T; N] = self.model.0.as_ref()?.solve(rhs).into();
         x.iter().all(|v| v.is_finite()).then_some(x)
     }
 
@@ -288,6 +245,6 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
     /// accelerations), for the next tick's prediction.
     pub(crate) fn set_model(&mut self, chain: &Chain<T, N>, state: &ChainState<T, N>) {
         let (mass, bias) = mass_matrix_and_bias_at(chain, state);
-        self.model = (cholesky(&mass), bias);
+        self.model = (Ldl::new(&mass), bias);
     }
 }

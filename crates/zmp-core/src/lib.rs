@@ -56,6 +56,7 @@ pub mod cop;
 pub mod dynamics;
 pub mod estimator;
 pub mod kinematics;
+mod ldl;
 pub mod model;
 pub mod momentum;
 pub mod observer;
