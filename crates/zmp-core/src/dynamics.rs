@@ -104,42 +104,70 @@ pub fn mass_matrix_and_bias_at<T: Real, const N: usize>(
 /// Newton, the foot still), at the kinematics `state` of angles and rates with zero
 /// accelerations, under the joint accelerations `qdd` (rad/s²):
 /// `c_ddot_i = a0_i + sum_{j <= i} qdd_j (r_z, -r_x)`, `r = c_i - o_j`, with `a0_i` the
-/// centripetal acceleration in `state`.
+/// centripetal acceleration in `state`. The sum of [`centripetal_momentum_rate`] and
+/// [`driven_momentum_rate`].
 pub fn linear_momentum_rate<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
     qdd: &[T; N],
 ) -> Sagittal<T> {
-    let centripetal = chain
+    centripetal_momentum_rate(chain, state) + driven_momentum_rate(chain, state, qdd)
+}
+
+/// The part of [`linear_momentum_rate`] that does not depend on the joint accelerations,
+/// `sum_i m_i a0_i` (N), with `a0_i` the acceleration of link `i`'s COM in `state`
+/// (centripetal for a state of zero joint accelerations).
+pub fn centripetal_momentum_rate<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    state: &ChainState<T, N>,
+) -> Sagittal<T> {
+    chain
         .links
         .iter()
         .zip(state.links.iter())
         .fold(Sagittal::zeros(), |acc, (link, body)| {
             acc + body.com_acc * link.mass
-        });
-    centripetal + driven_momentum_rate(chain, state, qdd)
+        })
 }
 
 /// The part of [`linear_momentum_rate`] that the joint accelerations `qdd` (rad/s²) drive,
-/// `sum_i m_i sum_{j <= i} qdd_j (r_z, -r_x)` with `r = c_i - o_j` (N): linear in `qdd`.
+/// `sum_j J_j qdd_j` with the [`linear_momentum_jacobian`] `J` (N): linear in `qdd`.
 pub fn driven_momentum_rate<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     state: &ChainState<T, N>,
     qdd: &[T; N],
 ) -> Sagittal<T> {
-    let bodies = chain.links.iter().zip(state.links.iter());
-    bodies
-        .enumerate()
-        .fold(Sagittal::zeros(), |acc, (i, (link, body))| {
-            let driven = state.links.iter().zip(qdd.iter()).take(i + 1).fold(
-                Sagittal::zeros(),
-                |a, (joint, qdd_j)| {
-                    let r = body.com - joint.joint;
-                    a + Sagittal::new(r.z, -r.x) * *qdd_j
-                },
-            );
-            acc + driven * link.mass
-        })
+    linear_momentum_jacobian(chain, state)
+        .iter()
+        .zip(qdd.iter())
+        .fold(Sagittal::zeros(), |acc, (jac, qdd_j)| acc + *jac * *qdd_j)
+}
+
+/// The Jacobian of the linear momentum with respect to the joint rates at the kinematics
+/// `state`, kg m (per rad):
+///
+/// ```text
+/// J_j = dP/d(q_dot_j) = sum_{i >= j} m_i (r_z, -r_x),    r = c_i - o_j
+/// ```
+///
+/// since joint `j` moves the COM of every link `i >= j` at `q_dot_j (r_z, -r_x)` (rotation
+/// about +y, [`crate::kinematics`]). So `P = sum_j J_j q_dot_j`, and the joint accelerations
+/// drive `dP/dt` by `sum_j J_j q_ddot_j`.
+pub fn linear_momentum_jacobian<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    state: &ChainState<T, N>,
+) -> [Sagittal<T>; N] {
+    let mut jac = [Sagittal::zeros(); N];
+    for (j, (jac_j, joint)) in jac.iter_mut().zip(state.links.iter()).enumerate() {
+        *jac_j = chain.links.iter().zip(state.links.iter()).skip(j).fold(
+            Sagittal::zeros(),
+            |acc, (link, body)| {
+                let r = body.com - joint.joint;
+                acc + Sagittal::new(r.z, -r.x) * link.mass
+            },
+        );
+    }
+    jac
 }
 
 /// Forward dynamics on a fixed foot: the joint accelerations (rad/s²) under joint torques

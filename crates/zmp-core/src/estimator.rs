@@ -39,12 +39,12 @@
 //!
 //! `F_T` follows from the same model without differencing: `F_T = dP_x/dt =
 //! sum_i m_i x_ddot_i` at the estimate under `q_ddot`
-//! ([`linear_momentum_rate`];
+//! ([`linear_momentum_rate`](crate::dynamics::linear_momentum_rate);
 //! [`TangentialForce::Model`](crate::TangentialForce::Model)).
 
 use crate::{
     Chain, ChainState, Real,
-    dynamics::{driven_momentum_rate, linear_momentum_rate, mass_matrix_and_bias_at},
+    dynamics::{centripetal_momentum_rate, linear_momentum_jacobian, mass_matrix_and_bias_at},
     ldl::Ldl,
 };
 use nalgebra::SVector;
@@ -132,8 +132,8 @@ pub(crate) struct JointEstimator<T, const N: usize> {
     /// The estimate `(q^, q_dot^)`, if the filter has started.
     pub(crate) estimate: Option<([T; N], [T; N])>,
     /// The factor `L D L'` of `M(q^)` (`None` if `M` is not positive definite) and
-    /// `b(q^, q_dot^)` at the estimate, for the next prediction: factored once per tick,
-    /// solved up to three times.
+    /// `b(q^, q_dot^)` at the estimate, for the next prediction and `F_T`: factored once per
+    /// tick, solved up to twice.
     model: (Option<Ldl<T, N>>, SVector<T, N>),
 }
 
@@ -221,23 +221,31 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
     /// hold: `f0` is `dP_x/dt` under `tau_0 = 0`, `c` the `dP_x/dt` of a unit ankle torque
     /// without bias. The tick solves it together with eq. (6), whose torque depends on `F_T`,
     /// so that the `F_T` it uses is the one its own torque will cause. `None` if the model
-    /// gives no finite accelerations.
+    /// gives no finite result.
+    ///
+    /// With the [`linear_momentum_jacobian`]'s x row `J_x` and the centripetal part `a0_x`
+    /// ([`centripetal_momentum_rate`]), `dP_x/dt = a0_x + J_x M^-1 (tau - b)`, and
+    /// `J_x M^-1 = w'` with `w = M^-1 J_x'` (`M` is symmetric), so one solve gives both:
+    ///
+    /// ```text
+    /// f0 = a0_x + sum_{j >= 1} w_j tau_j - w . b,      c = w_0
+    /// ```
     pub(crate) fn tangential_model(
         &self,
         chain: &Chain<T, N>,
         state: &ChainState<T, N>,
         torques: &[T; N],
     ) -> Option<(T, T)> {
+        let jac_x = linear_momentum_jacobian(chain, state).map(|j| j.x);
+        let w = self.solve(SVector::from(jac_x))?;
         let mut others = *torques;
-        let mut unit = [T::zero(); N];
-        if let (Some(t0), Some(u0)) = (others.first_mut(), unit.first_mut()) {
+        if let Some(t0) = others.first_mut() {
             *t0 = T::zero();
-            *u0 = T::one();
         }
-        let qdd = self.accelerations(&others)?;
-        let per_unit = self.solve(SVector::from(unit))?;
-        let f0 = linear_momentum_rate(chain, state, &qdd).x;
-        let c = driven_momentum_rate(chain, state, &per_unit).x;
+        let centripetal = centripetal_momentum_rate(chain, state).x;
+        let driven = w.iter().zip(others.iter()).zip(self.model.1.iter());
+        let f0 = driven.fold(centripetal, |acc, ((w, tau), b)| acc + *w * (*tau - *b));
+        let c = w.first().copied().unwrap_or(T::zero());
         (f0.is_finite() && c.is_finite()).then_some((f0, c))
     }
 
@@ -246,5 +254,79 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
     pub(crate) fn set_model(&mut self, chain: &Chain<T, N>, state: &ChainState<T, N>) {
         let (mass, bias) = mass_matrix_and_bias_at(chain, state);
         self.model = (Ldl::new(&mass), bias);
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::expect_used, clippy::indexing_slicing)] // a test fails loudly
+mod tests {
+    use super::*;
+    use crate::{
+        JointState, Link, Sagittal,
+        dynamics::{forward_dynamics, linear_momentum_rate},
+        forward_kinematics,
+        reference::DESKTOP_LEG,
+    };
+
+    /// `F_T = f0 + c tau_0` of [`JointEstimator::tangential_model`] (one solve with the
+    /// `L D L'` factor and the momentum Jacobian) is `dP_x/dt` by `linear_momentum_rate`
+    /// under the accelerations of `forward_dynamics` (nalgebra's Cholesky) for the torques
+    /// `(tau_0, torques[1..])`, at each state of `cases` and several ankle torques `tau_0`.
+    fn model_matches_forward_dynamics<const N: usize>(
+        chain: &Chain<f64, N>,
+        cases: &[([f64; N], [f64; N], [f64; N])],
+    ) {
+        let mut e = JointEstimator::new(&EstimatorConfig::default(), 1e-3);
+        for (q, qd, torques) in cases {
+            let state = forward_kinematics(chain, &JointState::at_rest(*q).with_rates(*qd));
+            e.set_model(chain, &state);
+            let (f0, c) = e.tangential_model(chain, &state, torques).expect("finite");
+            for tau0 in [0.0, 0.8, -1.5] {
+                let mut tau = *torques;
+                tau[0] = tau0;
+                let qdd = forward_dynamics(chain, q, qd, &tau).expect("positive definite");
+                let want = linear_momentum_rate(chain, &state, &qdd).x;
+                let got = f0 + c * tau0;
+                assert!(
+                    (got - want).abs() <= 1e-10 * (1.0 + want.abs()),
+                    "N = {N}, q = {q:?}, tau0 = {tau0}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn tangential_model_is_the_momentum_rate_of_the_forward_dynamics() {
+        model_matches_forward_dynamics(
+            &DESKTOP_LEG,
+            &[
+                ([0.1, -0.3], [0.5, 1.0], [0.3, -0.2]),
+                ([-0.4, 0.8], [-1.5, 0.2], [0.0, 0.6]),
+                ([0.0, 0.0], [0.0, 0.0], [0.0, 0.0]),
+            ],
+        );
+        // Three links with every COM and joint off the link axes.
+        let [shank, thigh] = DESKTOP_LEG.links;
+        let link = |l: Link<f64>, com: (f64, f64), joint: (f64, f64)| Link {
+            com: Sagittal::new(com.0, com.1),
+            joint: Sagittal::new(joint.0, joint.1),
+            ..l
+        };
+        let chain = Chain {
+            gravity: DESKTOP_LEG.gravity,
+            foot: DESKTOP_LEG.foot,
+            links: [
+                link(shank, (0.012, 0.09), (0.0, 0.0)),
+                link(thigh, (-0.015, 0.11), (0.01, 0.18)),
+                link(thigh, (0.02, 0.12), (-0.008, 0.21)),
+            ],
+        };
+        model_matches_forward_dynamics(
+            &chain,
+            &[
+                ([0.2, -0.5, 0.3], [0.4, -1.1, 0.7], [0.1, 0.4, -0.3]),
+                ([-0.3, 0.9, -0.6], [-0.8, 0.3, 1.2], [-0.2, 0.0, 0.5]),
+            ],
+        );
     }
 }

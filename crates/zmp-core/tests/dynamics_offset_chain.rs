@@ -42,6 +42,45 @@ fn inverse_dynamics_is_the_moment_balance_of_each_subtree() {
     }
 }
 
+/// The linear momentum's Jacobian gives the momentum `sum_j J_j q_dot_j = sum_i m_i v_i` and,
+/// with the centripetal part, its rate `a0 + sum_j J_j q_ddot_j = sum_i m_i a_i`
+/// (`linear_momentum_rate`), both against the reference motion's finite-difference
+/// velocities and accelerations.
+#[test]
+fn momentum_jacobian_gives_the_momentum_and_its_rate() {
+    let chain = offset_chain();
+    for seed in 0..10 {
+        let traj = Trajectory::<3>::from_seed(1300 + seed);
+        let t = 0.23 * seed as f64;
+        let joints = traj.at::<f64>(t);
+        let state =
+            forward_kinematics(&chain, &JointState::at_rest(joints.q).with_rates(joints.qd));
+        let jac = dynamics::linear_momentum_jacobian(&chain, &state);
+        let bodies = reference(&chain, &traj, t);
+        let sum = |f: &dyn Fn(&Link<f64>, &offset_chain::RefBody) -> [f64; 2]| {
+            chain
+                .links
+                .iter()
+                .zip(bodies.iter())
+                .fold([0.0; 2], |acc, (l, b)| {
+                    let v = f(l, b);
+                    [acc[0] + v[0], acc[1] + v[1]]
+                })
+        };
+        let momentum = sum(&|l, b| [l.mass * b.v[0], l.mass * b.v[1]]);
+        let rate = sum(&|l, b| [l.mass * b.a[0], l.mass * b.a[1]]);
+        let p = jac
+            .iter()
+            .zip(joints.qd.iter())
+            .fold(Sagittal::zeros(), |acc, (j, qd)| acc + *j * *qd);
+        assert_close(p.x, momentum[0], 1e-7, 1e-3, "P_x");
+        assert_close(p.z, momentum[1], 1e-7, 1e-3, "P_z");
+        let dp = dynamics::linear_momentum_rate(&chain, &state, &joints.qdd);
+        assert_close(dp.x, rate[0], 1e-6, 0.05, "dP_x/dt");
+        assert_close(dp.z, rate[1], 1e-6, 0.05, "dP_z/dt");
+    }
+}
+
 /// The mass matrix is symmetric, and `q_dotᵀ M(q) q_dot / 2` is the kinetic energy
 /// `sum (m |v|² + I omega²) / 2` of the reference velocities; `M q_ddot + b` is the inverse
 /// dynamics, with `b` the torques at zero acceleration; and `mechanical_energy` is that
