@@ -121,8 +121,15 @@ pub fn center_of_pressure<T: Real>(
     if !total.is_finite() {
         return CopReading::Invalid;
     }
-    // `max` returns the other operand for a NaN minimum, so the threshold is never NaN.
-    if total < min_normal_force.max(T::lit(f64::from(f32::MIN_POSITIVE))) {
+    // At least the smallest normal number; a NaN minimum gives it too, so the threshold is
+    // never NaN. (A comparison, not `max`: that is a libm call on a Cortex-M4F.)
+    let floor = T::lit(f64::from(f32::MIN_POSITIVE));
+    let threshold = if min_normal_force > floor {
+        min_normal_force
+    } else {
+        floor
+    };
+    if total < threshold {
         return CopReading::Unloaded {
             normal_force: total,
         };

@@ -97,6 +97,9 @@ pub fn posture_reference<T: Real>(
     x_ref: T,
     rate: T,
 ) -> T {
-    let height = (com.z + phi1).max(T::zero());
+    // A comparison, not `max`: `max` is a libm call (`fmaxf`) on a Cortex-M4F. A NaN height
+    // gives 0, as `max` would.
+    let above = com.z + phi1;
+    let height = if above > T::zero() { above } else { T::zero() };
     k_user - mass * height * rate * (com.x - x_ref)
 }
