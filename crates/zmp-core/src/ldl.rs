@@ -24,7 +24,7 @@ impl<T: Real, const N: usize> Ldl<T, N> {
     /// ```
     ///
     /// `None` if a pivot `D_i` is not positive and finite (`m` not positive definite, or
-    /// overflowed).
+    /// overflowed) or its reciprocal overflows (a subnormal pivot).
     #[allow(clippy::indexing_slicing)] // indices below N by the loop bounds
     pub(crate) fn new(m: &SMatrix<T, N, N>) -> Option<Self> {
         let mut f = SMatrix::<T, N, N>::zeros();
@@ -41,10 +41,15 @@ impl<T: Real, const N: usize> Ldl<T, N> {
                 f[(i, j)] = lij;
                 pivot -= tj * lij;
             }
-            if !(pivot.is_finite() && pivot > T::zero()) {
+            // Positive (NaN is not), finite, with a finite reciprocal: `r D_i` is NaN for an
+            // infinite pivot (`r = 0`) and infinite for a subnormal one (`r = inf`). On the
+            // M4F this is ~10 instructions a pivot fewer than `is_finite() && > 0`, which
+            // compiles to integer range tests of the bits.
+            let r = T::one() / pivot;
+            if !(pivot > T::zero() && (r * pivot).is_finite()) {
                 return None;
             }
-            f[(i, i)] = T::one() / pivot;
+            f[(i, i)] = r;
         }
         Some(Self(f))
     }
@@ -119,7 +124,7 @@ mod tests {
     }
 
     /// A matrix that is not positive definite (an indefinite one, a singular one, a negative
-    /// diagonal) or not finite has no factor.
+    /// diagonal), not finite, or with a pivot whose reciprocal overflows has no factor.
     #[test]
     fn refuses_matrices_that_are_not_positive_definite() {
         let indefinite = SMatrix::<f64, 2, 2>::new(1.0, 2.0, 2.0, 1.0);
@@ -127,7 +132,8 @@ mod tests {
         let negative = SMatrix::<f64, 2, 2>::new(-1.0, 0.0, 0.0, 1.0);
         let nan = SMatrix::<f64, 2, 2>::new(1.0, 0.0, 0.0, f64::NAN);
         let inf = SMatrix::<f64, 2, 2>::new(f64::INFINITY, 0.0, 0.0, 1.0);
-        for m in [indefinite, singular, negative, nan, inf] {
+        let subnormal = SMatrix::<f64, 2, 2>::new(1.0, 0.0, 0.0, 1e-310);
+        for m in [indefinite, singular, negative, nan, inf, subnormal] {
             assert!(Ldl::new(&m).is_none(), "{m}");
         }
         let m = spd::<3>(7);
