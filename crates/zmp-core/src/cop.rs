@@ -8,7 +8,7 @@
 //!
 //! With the foot flat this centre of pressure *is* the ZMP (paper Section 2).
 
-use crate::{Foot, Real};
+use crate::{Foot, Real, scalar::all_finite};
 
 /// Per-cell linear calibration of the corner sensors: `f_k = gain_k (raw_k - offset_k)`,
 /// with `raw` in the sensor's units (N after the factory scale) and `f` in N.
@@ -108,7 +108,7 @@ pub fn center_of_pressure<T: Real>(
     forces: &[T; 4],
     min_normal_force: T,
 ) -> CopReading<T> {
-    if !forces.iter().all(|v| v.is_finite()) {
+    if !all_finite(*forces) {
         return CopReading::Invalid;
     }
     let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
@@ -135,7 +135,7 @@ pub fn center_of_pressure<T: Real>(
         };
     }
     let (x, y) = (mx / total, my / total);
-    if !(x.is_finite() && y.is_finite()) {
+    if !all_finite([x, y]) {
         return CopReading::Invalid;
     }
     CopReading::Loaded(CenterOfPressure {

@@ -46,6 +46,7 @@ use crate::{
     Chain, ChainState, Real,
     dynamics::{centripetal_momentum_rate, linear_momentum_jacobian, mass_matrix_and_bias_at},
     ldl::Ldl,
+    scalar::all_finite,
 };
 use nalgebra::SVector;
 
@@ -191,7 +192,7 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
             *qn += self.alpha * *nj;
             *qdn += self.beta_over_dt * *nj;
         }
-        let finite = q_new.iter().chain(qd_new.iter()).all(|v| v.is_finite());
+        let finite = all_finite(q_new.iter().chain(qd_new.iter()).copied());
         if finite {
             self.estimate = Some((q_new, qd_new));
             Some((q_new, qd_new))
@@ -212,7 +213,7 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
     /// finite.
     fn solve(&self, rhs: SVector<T, N>) -> Option<[T; N]> {
         let x: [T; N] = self.model.0.as_ref()?.solve(rhs).into();
-        x.iter().all(|v| v.is_finite()).then_some(x)
+        all_finite(x).then_some(x)
     }
 
     /// `F_T` as an affine function of the ankle torque of the coming hold,
@@ -246,7 +247,7 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
         let driven = w.iter().zip(others.iter()).zip(self.model.1.iter());
         let f0 = driven.fold(centripetal, |acc, ((w, tau), b)| acc + *w * (*tau - *b));
         let c = w.first().copied().unwrap_or(T::zero());
-        (f0.is_finite() && c.is_finite()).then_some((f0, c))
+        all_finite([f0, c]).then_some((f0, c))
     }
 
     /// Stores `M` and `b` at the estimate, from its kinematics `state` (computed with zero
