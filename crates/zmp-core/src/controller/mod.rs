@@ -153,7 +153,7 @@ pub struct MomentumController<T, const N: usize> {
 }
 
 fn finite_all<T: Real>(values: &[T]) -> bool {
-    values.iter().all(|v| v.is_finite())
+    crate::scalar::all_finite(values.iter().copied())
 }
 
 /// `value` if finite; otherwise zero, with [`Status::OVERFLOW`] set in `status`.
