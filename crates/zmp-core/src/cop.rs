@@ -8,7 +8,7 @@
 //!
 //! With the foot flat this centre of pressure *is* the ZMP (paper Section 2).
 
-use crate::{Foot, Real};
+use crate::{Foot, Real, scalar::all_finite};
 
 /// Per-cell linear calibration of the corner sensors: `f_k = gain_k (raw_k - offset_k)`,
 /// with `raw` in the sensor's units (N after the factory scale) and `f` in N.
@@ -108,7 +108,7 @@ pub fn center_of_pressure<T: Real>(
     forces: &[T; 4],
     min_normal_force: T,
 ) -> CopReading<T> {
-    if !forces.iter().all(|v| v.is_finite()) {
+    if !all_finite(*forces) {
         return CopReading::Invalid;
     }
     let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
@@ -121,14 +121,21 @@ pub fn center_of_pressure<T: Real>(
     if !total.is_finite() {
         return CopReading::Invalid;
     }
-    // `max` returns the other operand for a NaN minimum, so the threshold is never NaN.
-    if total < min_normal_force.max(T::lit(f64::from(f32::MIN_POSITIVE))) {
+    // At least the smallest normal number; a NaN minimum gives it too, so the threshold is
+    // never NaN. (A comparison, not `max`: that is a libm call on a Cortex-M4F.)
+    let floor = T::lit(f64::from(f32::MIN_POSITIVE));
+    let threshold = if min_normal_force > floor {
+        min_normal_force
+    } else {
+        floor
+    };
+    if total < threshold {
         return CopReading::Unloaded {
             normal_force: total,
         };
     }
     let (x, y) = (mx / total, my / total);
-    if !(x.is_finite() && y.is_finite()) {
+    if !all_finite([x, y]) {
         return CopReading::Invalid;
     }
     CopReading::Loaded(CenterOfPressure {

@@ -57,6 +57,7 @@ pub mod dynamics;
 pub mod estimator;
 pub mod faults;
 pub mod kinematics;
+mod ldl;
 pub mod model;
 pub mod momentum;
 pub mod observer;
