@@ -2,7 +2,7 @@
 //! the [module above](super) for the derivation).
 
 use super::FaultConfig;
-use crate::{Chain, Real, Status};
+use crate::{Chain, Real, Status, scalar::all_finite};
 
 /// The corners as two pairs `(a, b)` of the same `x` (within 1% of the sole's length),
 /// opposite in `y`, the two pairs at different `x`; `None` if the corners do not form such
@@ -60,8 +60,8 @@ pub struct CellMonitor<T> {
     stale_ticks: u16,
     clear_ticks: u16,
     /// The last raw readings, and the last calibrated ones (N).
-    previous: Option<[T; 4]>,
-    previous_force: Option<[T; 4]>,
+    previous: [T; 4],
+    previous_force: [T; 4],
     cells: [Cell; 4],
     /// Ticks before the checks start: the contact settles after the foot is first loaded.
     settling: u16,
@@ -89,8 +89,8 @@ impl<T: Real> CellMonitor<T> {
             relative: config.cell_relative,
             stale_ticks,
             clear_ticks,
-            previous: None,
-            previous_force: None,
+            previous: [T::zero(); 4],
+            previous_force: [T::zero(); 4],
             cells: [Cell::default(); 4],
             settling: clear_ticks,
         })
@@ -109,21 +109,18 @@ impl<T: Real> CellMonitor<T> {
         // Stuck: a loaded cell bit-identical while another cell changed. A spike: a change of
         // more than a quarter of the weight in one tick (the partner of an excluded cell has
         // no other check).
-        let previous = self.previous.unwrap_or(*raw);
-        let previous_force = self.previous_force.unwrap_or(*f);
-        self.previous = Some(*raw);
-        self.previous_force = Some(*f);
+        let previous = core::mem::replace(&mut self.previous, *raw);
+        let previous_force = core::mem::replace(&mut self.previous_force, *f);
         if self.settling > 0 {
             // The first `clear_time` of load: the contact settles, nothing is judged.
             self.settling -= 1;
             return (*f, None);
         }
-        let changed = [0, 1, 2, 3].map(|k| at(raw, k) != at(&previous, k));
-        let any_changed = changed.iter().any(|&c| c);
+        let any_changed = *raw != previous;
         let mut suspect = [false; 4];
-        let cells = self.cells.iter_mut().zip(&changed).zip(f);
-        for (((cell, &changed), &f), suspect) in cells.zip(suspect.iter_mut()) {
-            if changed {
+        let cells = self.cells.iter_mut().zip(raw.iter().zip(&previous)).zip(f);
+        for (((cell, (raw, before)), &f), suspect) in cells.zip(suspect.iter_mut()) {
+            if raw != before {
                 cell.unchanged = 0;
             } else if any_changed && f > T::zero() {
                 cell.unchanged = cell.unchanged.saturating_add(1);
@@ -146,7 +143,9 @@ impl<T: Real> CellMonitor<T> {
             .iter()
             .zip(&self.x)
             .fold(T::zero(), |a, (&f, &x)| a + f * x);
-        let moment_residual = moment.map(|m| first_moment - m).filter(|r| r.is_finite());
+        let moment_residual = moment
+            .map(|m| first_moment - m)
+            .filter(|&r| all_finite([r]));
         for (&(a, b), &lever) in self.pairs.iter().zip(&self.lever) {
             let (fa, fb) = (at(f, a), at(f, b));
             let diff = fa - fb;

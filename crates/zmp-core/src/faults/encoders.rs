@@ -3,7 +3,7 @@
 //! [module above](super)).
 
 use super::FaultConfig;
-use crate::{Real, Status};
+use crate::{Real, Status, scalar::all_finite};
 
 /// The largest motion per tick and the largest jump, in `max_angle_step`s, that the checks
 /// reason about (100 rad/s and 0.1 rad at the default step and 1 kHz): beyond either a
@@ -119,8 +119,7 @@ fn step<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, q: T, qd: T, status: &mut 
     let predicted = joint.angle + motion;
     let corrected = q - joint.offset;
     let plausible = m.max_step * T::lit(PLAUSIBLE_STEPS);
-    if !(predicted.is_finite()
-        && corrected.is_finite()
+    if !(all_finite([predicted, corrected])
         && motion.abs() <= plausible
         && (corrected - predicted).abs() <= plausible)
     {

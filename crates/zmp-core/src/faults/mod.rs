@@ -41,7 +41,7 @@
 pub mod cells;
 pub mod encoders;
 
-use crate::{Chain, Real, Status, TickInput, TickOutput};
+use crate::{Chain, Real, Status, TickInput, TickOutput, scalar::all_finite};
 use cells::CellMonitor;
 use encoders::EncoderMonitor;
 
@@ -147,8 +147,10 @@ pub(crate) struct Screened<T, const N: usize> {
 pub(crate) struct FaultDetector<T, const N: usize> {
     cells: CellMonitor<T>,
     encoders: EncoderMonitor<T, N>,
-    /// The last tick's readings (for a repeated tick).
-    previous: Option<([T; N], [T; N], [T; 4])>,
+    /// The last tick's readings (for a repeated tick; meaningful once `held` is set).
+    previous_q: [T; N],
+    previous_qd: [T; N],
+    previous_cells: [T; 4],
     /// The last output, repeated on a dropped tick.
     pub held: Option<TickOutput<T>>,
 }
@@ -162,7 +164,9 @@ impl<T: Real, const N: usize> FaultDetector<T, N> {
         Some(Self {
             cells: CellMonitor::new(chain, config, stale, clear)?,
             encoders: EncoderMonitor::new(config, dt, clear),
-            previous: None,
+            previous_q: [T::zero(); N],
+            previous_qd: [T::zero(); N],
+            previous_cells: [T::zero(); 4],
             held: None,
         })
     }
@@ -170,15 +174,22 @@ impl<T: Real, const N: usize> FaultDetector<T, N> {
     /// `true` if every reading of `input` is bit for bit the last tick's (a dropped tick);
     /// records the readings otherwise. Non-finite readings never repeat.
     pub fn repeated(&mut self, input: &TickInput<T, N>) -> bool {
-        let now = (input.q, input.qd, input.corner_forces);
-        let finite = now
-            .0
-            .iter()
-            .chain(&now.1)
-            .chain(&now.2)
-            .all(|v| v.is_finite());
-        let same = finite && self.previous == Some(now) && self.held.is_some();
-        self.previous = Some(now);
+        let same = self.held.is_some()
+            && input.corner_forces == self.previous_cells
+            && input.q == self.previous_q
+            && input.qd == self.previous_qd
+            && all_finite(
+                input
+                    .q
+                    .into_iter()
+                    .chain(input.qd)
+                    .chain(input.corner_forces),
+            );
+        if !same {
+            self.previous_q = input.q;
+            self.previous_qd = input.qd;
+            self.previous_cells = input.corner_forces;
+        }
         same
     }
 
