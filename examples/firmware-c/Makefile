@@ -58,6 +58,10 @@ $(BUILD)/host_test: host_test.c check.c check.h vectors.h $(ROOT)/include/zmp.h 
 	    -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc -o $@
 
 host-test: $(BUILD)/host_test
+	@# The header is also C++ (its extern "C" guards), where a C++ compiler is installed.
+	@if command -v $(CXX) >/dev/null 2>&1; then \
+	    echo '#include "zmp.h"' | $(CXX) -std=c++11 -Wall -Wextra -Werror -pedantic -I$(ROOT)/include -fsyntax-only -x c++ - \
+	    && echo "include/zmp.h compiles as C++ ($(CXX))"; fi
 	$<
 
 clean:

@@ -1088,16 +1088,33 @@ pub unsafe extern "C" fn zmp_controller_tick(
     // SAFETY: null or readable by the contract; any bits are valid f32s.
     let input = unsafe { input.as_ref() };
     let out = match (controller, input) {
-        (Some(s), Some(i)) => s
-            .controller
-            .tick(&i.q, &i.qd, &i.torques, i.corner_forces, i.k_ref)
-            .into(),
+        (Some(s), Some(i)) => zmp_core::any_n!(&mut s.controller, c => tick_n(c, i)).into(),
         _ => zmp_output::not_run(),
     };
     // SAFETY: null or writable by the contract.
     if let Some(output) = unsafe { output.as_mut() } {
         *output = out;
     }
+}
+
+/// `MomentumController::tick` for `N` links with the first `N` entries of the C input's
+/// per-joint arrays (the rest ignored), as `AnyController::tick` but without going through
+/// slices.
+#[inline(always)]
+fn tick_n<const N: usize>(
+    c: &mut zmp_core::MomentumController<f32, N>,
+    i: &zmp_input,
+) -> TickOutput<f32> {
+    let first = |v: &[f32; ZMP_MAX_LINKS]| -> [f32; N] {
+        core::array::from_fn(|j| v.get(j).copied().unwrap_or(f32::NAN))
+    };
+    c.tick(&zmp_core::TickInput {
+        q: first(&i.q),
+        qd: first(&i.qd),
+        corner_forces: i.corner_forces,
+        k_ref: i.k_ref,
+        torques: first(&i.torques),
+    })
 }
 
 /// Replaces the configuration between ticks (zmp-core's `MomentumController::set_config`):
