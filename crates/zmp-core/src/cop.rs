@@ -42,7 +42,9 @@ impl<T: Real> Calibration<T> {
         let cells = self.gain.iter().zip(self.offset.iter()).zip(raw.iter());
         for (o, ((gain, offset), raw)) in out.iter_mut().zip(cells) {
             let f = *gain * (*raw - *offset);
-            *o = if f.is_finite() && f < T::zero() {
+            // `all_finite([f])` is `f.is_finite()`; `is_finite() && < 0` compiles to integer
+            // range tests of the bits (~8 instructions a cell more on a Cortex-M4F).
+            *o = if f < T::zero() && all_finite([f]) {
                 T::zero()
             } else {
                 f
