@@ -158,7 +158,7 @@ fn finite_all<T: Real>(values: &[T]) -> bool {
 
 /// `value` if finite; otherwise zero, with [`Status::OVERFLOW`] set in `status`.
 fn finite_or_zero<T: Real>(value: T, status: &mut Status) -> T {
-    if value.is_finite() {
+    if crate::scalar::all_finite([value]) {
         value
     } else {
         status.insert(Status::OVERFLOW);
