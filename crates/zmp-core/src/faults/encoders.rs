@@ -26,6 +26,9 @@ struct Joint<T> {
     unchanged: u16,
     /// `true` while the joint is dead-reckoned (its count stale).
     stale: bool,
+    /// `true` from a re-synchronisation until the encoder is trusted again: the rate behind
+    /// the prediction is the stale spell's, so no jump is judged against it.
+    resync: bool,
     /// Ticks the encoder still needs before its rate is believed again.
     clear: u16,
 }
@@ -41,6 +44,7 @@ impl<T: Real> Joint<T> {
             own_rate: qd,
             unchanged: 0,
             stale: false,
+            resync: false,
             clear: 0,
         }
     }
@@ -143,10 +147,13 @@ fn step<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, q: T, qd: T, status: &mut 
     if joint.stale {
         // The first fresh count after a stale spell: re-synchronise, keep the rate.
         joint.stale = false;
+        joint.resync = true;
         return hold(m, joint, corrected);
     }
-    if (corrected - predicted).abs() > m.max_step {
-        // An impossible jump: absorb it as an offset.
+    if !joint.resync && (corrected - predicted).abs() > m.max_step {
+        // An impossible jump: absorb it as an offset. (Not within `clear_time` of a
+        // re-synchronisation: the rate behind the prediction is the stale spell's, and the
+        // counts that follow are right.)
         joint.offset += corrected - predicted;
         status.insert(Status::ENCODER_JUMP);
         return hold(m, joint, predicted);
@@ -169,6 +176,7 @@ fn trusted<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, corrected: T, rate: T) 
     joint.own_rate += m.alpha * (differenced - joint.own_rate);
     if joint.clear > 0 {
         joint.clear -= 1;
+        joint.resync = joint.clear > 0;
         (corrected, joint.own_rate)
     } else {
         (corrected, rate)
