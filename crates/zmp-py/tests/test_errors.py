@@ -216,7 +216,7 @@ def test_rig_substeps_out_of_range(substeps, words):
     rig.advance([0.0, 0.0], 0.001)
 
 
-@pytest.mark.parametrize("status", [-1, 256, 2**70, 1.0])
+@pytest.mark.parametrize("status", [-1, 2**32, 2**70, 1.0])
 def test_step_result_status_out_of_range(status):
     with pytest.raises(zmp.InputError, match="status"):
         zmp.StepResult(*([0.0] * 12), status)
