@@ -82,7 +82,17 @@ impl Status {
     }
 
     /// Every flag of fault detection and its fallbacks, the per-sensor bits included.
-    pub const FAULTS: Self = Self(0x03ff_7f00);
+    pub const FAULTS: Self = Self(
+        Self::CELL_STUCK.0
+            | Self::CELL_IMPLAUSIBLE.0
+            | Self::ENCODER_JUMP.0
+            | Self::ENCODER_STALE.0
+            | Self::INPUT_REPEATED.0
+            | Self::CELLS_DEGRADED.0
+            | Self::SAFE_MODE.0
+            | (0xf << Self::CELL_BIT)
+            | (0x3f << Self::ENCODER_BIT),
+    );
 
     /// All `INVALID_*` flags of the inputs the law needs and `OVERFLOW`. (cargo-mutants'
     /// `|` → `^` here, and in `law_applied`, is an equivalent mutant: the flags are distinct

@@ -257,7 +257,7 @@ fn check<T: Real>(
     // The cells: the reading of `cop`, zero (and a flag) where there is none. (A flag of
     // fault detection means a cell or an encoder was not believed, or the last output was
     // repeated: then the outputs are checked for what holds whatever the readings.)
-    let faults = s.intersects(Status::FAULTS | Status::INPUT_REPEATED);
+    let faults = s.intersects(Status::FAULTS);
     let calibrated = cfg.calibration.apply(&input.corner_forces);
     let reading = center_of_pressure(&chain.foot, &calibrated, cfg.min_normal_force);
     let z = T::zero();
@@ -310,8 +310,7 @@ fn check<T: Real>(
         (Some(_), Some(e)) => (e.q, e.qd),
         _ => (input.q, input.qd),
     };
-    if faults {
-    } else if joints_ok {
+    if joints_ok && !faults {
         let state = forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd));
         let honest = [
             (
@@ -328,7 +327,7 @@ fn check<T: Real>(
                 assert!(s.contains(Status::OVERFLOW), "{s:?}: {want:?} substituted");
             }
         }
-    } else {
+    } else if !joints_ok {
         assert_eq!((out.momentum, out.gravity_moment), (z, z));
         assert_eq!(out.tangential_force, z);
     }

@@ -56,16 +56,9 @@ fn each_flag_is_its_own_bit() {
     for free in [15, 26, 31] {
         assert_eq!(Status::from_bits(1 << free).names().count(), 0);
     }
-    let faults: Vec<_> = FLAGS
-        .iter()
-        .filter(|f| f.1 >= 8 && f.1 != 7)
-        .map(|f| f.2)
-        .collect();
-    assert_eq!(
-        set(Status::FAULTS).into_iter().collect::<Vec<_>>().len(),
-        faults.len()
-    );
-    assert!(faults.iter().all(|n| set(Status::FAULTS).contains(n)));
+    let faults: BTreeSet<_> = FLAGS.iter().filter(|f| f.1 >= 8).map(|f| f.2).collect();
+    assert_eq!(set(Status::FAULTS), faults);
+    assert_eq!(Status::FAULTS.bits().count_ones() as usize, faults.len());
     assert_eq!(Status::cell(4), Status::OK);
     assert_eq!(Status::encoder(6), Status::OK);
     assert_eq!(
