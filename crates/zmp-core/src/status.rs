@@ -70,6 +70,11 @@ impl Status {
         }
     }
 
+    /// [`Status::cell`] of every cell `k` whose bit `k` is set in `mask`.
+    pub const fn cells(mask: u8) -> Self {
+        Self(((mask & 0xf) as u32) << Self::CELL_BIT)
+    }
+
     /// Fault detection: the encoder of joint `j` (0..6, the ankle 0) is not trusted this
     /// tick (its angle corrected or dead-reckoned, its rate the detector's). Other `j` give
     /// [`Status::OK`].

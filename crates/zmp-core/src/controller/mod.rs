@@ -351,7 +351,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
     fn compute(&mut self, input: &TickInput<T, N>) -> TickOutput<T> {
         let mut status = Status::OK;
         let chain = &self.chain;
-        let cfg = self.config;
+        let cfg = &self.config;
         let g = chain.gravity;
 
         let joints_ok = finite_all(&input.q) && finite_all(&input.qd);
@@ -404,26 +404,29 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                 };
             }
         }
-        match cop {
+        let z = T::zero();
+        let (cop_x, cop_y, normal_force) = match cop {
+            CopReading::Loaded(c) => (c.x, c.y, c.normal_force),
+            CopReading::Unloaded { normal_force } => {
+                status.insert(Status::UNLOADED);
+                (z, z, normal_force)
+            }
             // Finite readings that the calibration, the sum or the moments overflowed.
             CopReading::Invalid if finite_all(&input.corner_forces) => {
                 status.insert(Status::OVERFLOW);
+                (z, z, z)
             }
-            CopReading::Invalid => status.insert(Status::INVALID_FORCE),
-            CopReading::Unloaded { .. } => status.insert(Status::UNLOADED),
-            CopReading::Loaded(_) => {}
-        }
-
-        let mut out = TickOutput::safe(status);
-        match cop {
-            CopReading::Loaded(c) => {
-                out.cop_x = c.x;
-                out.cop_y = c.y;
-                out.normal_force = c.normal_force;
+            CopReading::Invalid => {
+                status.insert(Status::INVALID_FORCE);
+                (z, z, z)
             }
-            CopReading::Unloaded { normal_force } => out.normal_force = normal_force,
-            CopReading::Invalid => {}
-        }
+        };
+        let mut out = TickOutput {
+            cop_x,
+            cop_y,
+            normal_force,
+            ..TickOutput::safe(status)
+        };
         if !joints_ok {
             self.forget_motion();
             return out;

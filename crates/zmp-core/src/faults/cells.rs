@@ -29,7 +29,8 @@ pub fn pairs<T: Real, const N: usize>(chain: &Chain<T, N>) -> Option<[(usize, us
     (mirror(a, b) && apart).then_some([(0, p), (a, b)])
 }
 
-/// The reading of cell `k` (0 for an index out of range, which the pairs never give).
+/// The reading of cell `k` (0 for an index out of range, which the pairs never give; the
+/// callers mask `k & 3`, so the test compiles away).
 fn at<T: Real>(f: &[T; 4], k: usize) -> T {
     f.get(k).copied().unwrap_or(T::zero())
 }
@@ -63,6 +64,8 @@ pub struct CellMonitor<T> {
     previous: [T; 4],
     previous_force: [T; 4],
     cells: [Cell; 4],
+    /// The cells not believed after the last tick, bit `k` for cell `k`.
+    excluded: u8,
     /// Ticks before the checks start: the contact settles after the foot is first loaded.
     settling: u16,
 }
@@ -92,6 +95,7 @@ impl<T: Real> CellMonitor<T> {
             previous: [T::zero(); 4],
             previous_force: [T::zero(); 4],
             cells: [Cell::default(); 4],
+            excluded: 0,
             settling: clear_ticks,
         })
     }
@@ -99,6 +103,10 @@ impl<T: Real> CellMonitor<T> {
     /// Screens the `raw` and calibrated readings `f` (N, finite). `moment` is the model's
     /// `sum f x` of eq. (6), N m. Returns the forces to use (an excluded cell replaced by
     /// its partner) and, in safe mode, the model's `(CoP x, F_N)`.
+    ///
+    /// The cells are handled as bit masks (bit `k` for cell `k`), and the residuals and the
+    /// substitution are computed only when a check fails: a healthy tick costs the stuck,
+    /// spike and pair tests alone (~100 instructions on a Cortex-M4F).
     pub fn screen(
         &mut self,
         raw: &[T; 4],
@@ -106,9 +114,6 @@ impl<T: Real> CellMonitor<T> {
         moment: Option<T>,
         status: &mut Status,
     ) -> ([T; 4], Option<(T, T)>) {
-        // Stuck: a loaded cell bit-identical while another cell changed. A spike: a change of
-        // more than a quarter of the weight in one tick (the partner of an excluded cell has
-        // no other check).
         let previous = core::mem::replace(&mut self.previous, *raw);
         let previous_force = core::mem::replace(&mut self.previous_force, *f);
         if self.settling > 0 {
@@ -116,82 +121,123 @@ impl<T: Real> CellMonitor<T> {
             self.settling -= 1;
             return (*f, None);
         }
-        let any_changed = *raw != previous;
-        let mut suspect = [false; 4];
-        let cells = self.cells.iter_mut().zip(raw.iter().zip(&previous)).zip(f);
-        for (((cell, (raw, before)), &f), suspect) in cells.zip(suspect.iter_mut()) {
-            if raw != before {
+        // Stuck: a loaded cell bit-identical while another cell changed. A spike: a change of
+        // more than a quarter of the weight in one tick (the partner of an excluded cell has
+        // no other check).
+        let mut changed = 0u8;
+        for (k, (r, p)) in raw.iter().zip(&previous).enumerate() {
+            if r != p {
+                changed |= 1 << k;
+            }
+        }
+        let (mut stuck, mut spiked) = (0u8, 0u8);
+        let cells = self.cells.iter_mut().zip(f.iter().zip(&previous_force));
+        for (k, (cell, (&f, &before))) in cells.enumerate() {
+            if changed & (1 << k) != 0 {
                 cell.unchanged = 0;
-            } else if any_changed && f > T::zero() {
+            } else if changed != 0 && f > T::zero() {
                 cell.unchanged = cell.unchanged.saturating_add(1);
             }
             if cell.unchanged >= self.stale_ticks {
-                *suspect = true;
-                status.insert(Status::CELL_STUCK);
+                stuck |= 1 << k;
             }
-        }
-        for ((suspect, &f), &before) in suspect.iter_mut().zip(f).zip(&previous_force) {
             if (f - before).abs() > self.max_step {
-                *suspect = true;
-                status.insert(Status::CELL_IMPLAUSIBLE);
+                spiked |= 1 << k;
             }
         }
+        if stuck != 0 {
+            status.insert(Status::CELL_STUCK);
+        }
+        let mut suspect = stuck | spiked;
 
         // Implausible: a pair that disagrees; the model's residuals say which cell.
-        let total = f.iter().fold(T::zero(), |a, &v| a + v);
-        let first_moment = f
-            .iter()
-            .zip(&self.x)
-            .fold(T::zero(), |a, (&f, &x)| a + f * x);
-        let moment_residual = moment
-            .map(|m| first_moment - m)
-            .filter(|&r| all_finite([r]));
+        let mut disagree = false;
         for (&(a, b), &lever) in self.pairs.iter().zip(&self.lever) {
+            let (a, b) = (a & 3, b & 3);
             let (fa, fb) = (at(f, a), at(f, b));
             let diff = fa - fb;
             if diff.abs() <= self.tolerance + self.relative * (fa + fb) * T::lit(0.5) {
                 continue;
             }
-            let out = |k: usize| {
-                suspect.get(k).copied().unwrap_or(false)
-                    || self.cells.get(k).is_some_and(|c| c.clear > 0)
-            };
+            disagree = true;
             // One of the pair already out: it is the faulty one. Otherwise the model decides.
-            let blame = match (out(a), out(b)) {
+            let out = suspect | self.excluded;
+            let blame = match (out & (1 << a) != 0, out & (1 << b) != 0) {
                 (true, false) => a,
                 (false, true) => b,
                 _ => {
-                    let along =
-                        (total - self.weight) + moment_residual.map_or(T::zero(), |r| r * lever);
-                    if diff * along > T::zero() { a } else { b }
+                    if diff * self.along_fault(f, moment, lever) > T::zero() {
+                        a
+                    } else {
+                        b
+                    }
                 }
             };
-            if let Some(s) = suspect.get_mut(blame) {
-                *s = true;
-            }
+            suspect |= 1 << blame;
+        }
+        if disagree || spiked != 0 {
             status.insert(Status::CELL_IMPLAUSIBLE);
         }
 
-        for (cell, &suspect) in self.cells.iter_mut().zip(&suspect) {
-            cell.clear = if suspect {
+        let mut excluded = 0u8;
+        for (k, cell) in self.cells.iter_mut().enumerate() {
+            cell.clear = if suspect & (1 << k) != 0 {
                 self.clear_ticks
             } else {
                 cell.clear.saturating_sub(1)
             };
+            if cell.clear > 0 {
+                excluded |= 1 << k;
+            }
         }
+        self.excluded = excluded;
+        if excluded == 0 {
+            return (*f, None);
+        }
+        self.substitute(f, moment, excluded, status)
+    }
+
+    /// The residual of a fault on the pair of `lever = x_p / l²` (1/m) projected on its
+    /// direction `(1, x_p)`, `(sum f - W) + (sum f x - M) x_p / l²` (N): positive when the
+    /// pair's cells read too much. Without a finite model moment, the total alone.
+    fn along_fault(&self, f: &[T; 4], moment: Option<T>, lever: T) -> T {
+        let total = f.iter().fold(T::zero(), |a, &v| a + v);
+        let first_moment = f
+            .iter()
+            .zip(&self.x)
+            .fold(T::zero(), |a, (&f, &x)| a + f * x);
+        let residual = moment
+            .map(|m| first_moment - m)
+            .filter(|&r| all_finite([r]));
+        (total - self.weight) + residual.map_or(T::zero(), |r| r * lever)
+    }
+
+    /// The forces to use with the cells of the mask `excluded` (bit `k` for cell `k`) not
+    /// believed: each replaced by its partner or, with both of a pair out, safe mode (the
+    /// weight and eq. (6)).
+    fn substitute(
+        &self,
+        f: &[T; 4],
+        moment: Option<T>,
+        excluded: u8,
+        status: &mut Status,
+    ) -> ([T; 4], Option<(T, T)>) {
+        status.insert(Status::cells(excluded));
         let mut used = *f;
         let mut safe = false;
-        let believed = |k: usize| self.cells.get(k).is_some_and(|c| c.clear == 0);
         for &(a, b) in &self.pairs {
+            let (a, b) = (a & 3, b & 3);
             for (k, partner) in [(a, b), (b, a)] {
-                if believed(k) {
+                let (k, partner) = (k & 3, partner & 3);
+                if excluded & (1 << k) == 0 {
                     continue;
                 }
-                status.insert(Status::cell(k));
-                if !believed(partner) {
+                if excluded & (1 << partner) != 0 {
                     safe = true;
-                } else if let Some(u) = used.get_mut(k) {
-                    *u = at(f, partner);
+                } else {
+                    if let Some(u) = used.get_mut(k) {
+                        *u = at(f, partner);
+                    }
                     status.insert(Status::CELLS_DEGRADED);
                 }
             }

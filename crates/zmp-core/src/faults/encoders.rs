@@ -170,15 +170,15 @@ fn hold<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, angle: T) -> (T, T) {
 }
 
 /// A plausible reading: the corrected angle (rad), and the interface's rate or, within
-/// `clear_time` of a fault, the detector's own (rad/s).
+/// `clear_time` of a fault, the detector's own (rad/s). The detector's rate is filtered only
+/// while it is used: [`hold`] restarts it from the last trusted rate at each fault.
 fn trusted<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, corrected: T, rate: T) -> (T, T) {
+    if joint.clear == 0 {
+        return (corrected, rate);
+    }
     let differenced = (corrected - joint.angle) / m.dt;
     joint.own_rate += m.alpha * (differenced - joint.own_rate);
-    if joint.clear > 0 {
-        joint.clear -= 1;
-        joint.resync = joint.clear > 0;
-        (corrected, joint.own_rate)
-    } else {
-        (corrected, rate)
-    }
+    joint.clear -= 1;
+    joint.resync = joint.clear > 0;
+    (corrected, joint.own_rate)
 }
