@@ -104,6 +104,30 @@ pub fn forward_kinematics<T: Real, const N: usize>(
     chain: &Chain<T, N>,
     joints: &JointState<T, N>,
 ) -> ChainState<T, N> {
+    kinematics::<T, N, true>(chain, &joints.q, &joints.qd, &joints.qdd)
+}
+
+/// [`forward_kinematics`] without the accelerations, for the controller's tick, which reads
+/// only positions and velocities (`K_Psi` of eq. 8, `G`, `P_x`): `com_acc` and `pitch_acc`
+/// are left **zero**, not the centripetal values a zero `q_ddot` gives, so the result must
+/// not reach anything that reads them (the dynamics).
+#[inline]
+pub(crate) fn forward_velocities<T: Real, const N: usize>(
+    chain: &Chain<T, N>,
+    q: &[T; N],
+    qd: &[T; N],
+) -> ChainState<T, N> {
+    kinematics::<T, N, false>(chain, q, qd, &[T::zero(); N])
+}
+
+/// The recursion of [`forward_kinematics`]; with `ACC` false the accelerations are skipped.
+#[inline]
+fn kinematics<T: Real, const N: usize, const ACC: bool>(
+    chain: &Chain<T, N>,
+    q: &[T; N],
+    qd: &[T; N],
+    qdd: &[T; N],
+) -> ChainState<T, N> {
     let mut out = ChainState {
         links: [BodyState::still(Sagittal::zeros()); N],
     };
@@ -114,30 +138,40 @@ pub fn forward_kinematics<T: Real, const N: usize>(
     let mut origin_vel = Sagittal::zeros();
     let mut origin_acc = Sagittal::zeros();
     let links = chain.links.iter().zip(out.links.iter_mut());
-    let coords = joints.q.iter().zip(joints.qd.iter()).zip(joints.qdd.iter());
+    let coords = q.iter().zip(qd.iter()).zip(qdd.iter());
     for ((link, body), ((q, qd), qdd)) in links.zip(coords) {
         // Joint position in the parent frame, carried by the parent's motion.
         let j = link.joint.rotated(sin, cos);
         let joint = origin + j;
         let joint_vel = origin_vel + j.turned_by(rate);
-        let joint_acc = origin_acc + j.turned_by(acc) - j * (rate * rate);
+        let joint_acc = if ACC {
+            origin_acc + j.turned_by(acc) - j * (rate * rate)
+        } else {
+            Sagittal::zeros()
+        };
         pitch += *q;
         rate += *qd;
-        acc += *qdd;
+        if ACC {
+            acc += *qdd;
+        }
         (sin, cos) = pitch.sin_cos_rad();
         let c = link.com.rotated(sin, cos);
         *body = BodyState {
             joint,
             com: joint + c,
             com_vel: joint_vel + c.turned_by(rate),
-            com_acc: joint_acc + c.turned_by(acc) - c * (rate * rate),
+            com_acc: if ACC {
+                joint_acc + c.turned_by(acc) - c * (rate * rate)
+            } else {
+                Sagittal::zeros()
+            },
             pitch,
             pitch_rate: rate,
             pitch_acc: acc,
         };
+        origin_acc = joint_acc;
         origin = joint;
         origin_vel = joint_vel;
-        origin_acc = joint_acc;
     }
     out
 }

@@ -442,7 +442,13 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             }
         }
         self.joints = (q, qd);
-        let state = forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd));
+        // The estimator's model (`M`, `b`) needs the centripetal accelerations; `K_Psi`, `G`
+        // and `P_x` need only positions and velocities.
+        let state = if self.estimator.is_some() {
+            forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd))
+        } else {
+            crate::kinematics::forward_velocities(chain, &q, &qd)
+        };
         // `F_T = f0 + c tau_0` from the model (TangentialForce::Model).
         let mut model_tangential = None;
         if let Some(e) = self.estimator.as_mut() {
