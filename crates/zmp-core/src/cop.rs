@@ -105,6 +105,7 @@ impl<T: Real> CopReading<T> {
 /// never a division by ~0. Negative cell forces count as zero. A non-finite force, and finite
 /// forces whose sum or moments overflow (e.g. four cells at `f64::MAX`), give
 /// [`CopReading::Invalid`]: every field of a reading is finite.
+#[inline]
 pub fn center_of_pressure<T: Real>(
     foot: &Foot<T>,
     forces: &[T; 4],

@@ -358,7 +358,8 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         if !joints_ok {
             status.insert(Status::INVALID_JOINT);
         }
-        let torques_ok = finite_all(&input.torques);
+        // Only the estimator reads the commanded torques (the fault screen checks its own).
+        let torques_ok = self.estimator.is_some() && finite_all(&input.torques);
         if !torques_ok && self.estimator.is_some() {
             status.insert(Status::INVALID_TORQUE);
         }
