@@ -66,6 +66,8 @@ pub struct CellMonitor<T> {
     cells: [Cell; 4],
     /// The cells not believed after the last tick, bit `k` for cell `k`.
     excluded: u8,
+    /// The cells whose `unchanged` count is not zero, bit `k` for cell `k`.
+    holding: u8,
     /// Ticks before the checks start: the contact settles after the foot is first loaded.
     settling: u16,
 }
@@ -96,6 +98,7 @@ impl<T: Real> CellMonitor<T> {
             previous_force: [T::zero(); 4],
             cells: [Cell::default(); 4],
             excluded: 0,
+            holding: 0,
             settling: clear_ticks,
         })
     }
@@ -130,17 +133,29 @@ impl<T: Real> CellMonitor<T> {
                 changed |= 1 << k;
             }
         }
-        let (mut stuck, mut spiked) = (0u8, 0u8);
-        let cells = self.cells.iter_mut().zip(f.iter().zip(&previous_force));
-        for (k, (cell, (&f, &before))) in cells.enumerate() {
-            if changed & (1 << k) != 0 {
-                cell.unchanged = 0;
-            } else if changed != 0 && f > T::zero() {
-                cell.unchanged = cell.unchanged.saturating_add(1);
+        let mut stuck = 0u8;
+        if changed != 0b1111 || self.holding != 0 {
+            // Some cell held its reading now or before: count (the common tick, every cell
+            // changed and none held, leaves every count at zero).
+            let mut holding = 0u8;
+            let cells = self.cells.iter_mut().zip(f);
+            for (k, (cell, &f)) in cells.enumerate() {
+                if changed & (1 << k) != 0 {
+                    cell.unchanged = 0;
+                } else if changed != 0 && f > T::zero() {
+                    cell.unchanged = cell.unchanged.saturating_add(1);
+                }
+                if cell.unchanged > 0 {
+                    holding |= 1 << k;
+                }
+                if cell.unchanged >= self.stale_ticks {
+                    stuck |= 1 << k;
+                }
             }
-            if cell.unchanged >= self.stale_ticks {
-                stuck |= 1 << k;
-            }
+            self.holding = holding;
+        }
+        let mut spiked = 0u8;
+        for (k, (&f, &before)) in f.iter().zip(&previous_force).enumerate() {
             if (f - before).abs() > self.max_step {
                 spiked |= 1 << k;
             }
@@ -179,6 +194,10 @@ impl<T: Real> CellMonitor<T> {
             status.insert(Status::CELL_IMPLAUSIBLE);
         }
 
+        if suspect == 0 && self.excluded == 0 {
+            // Every cell believed, and none suspect now: nothing to count down.
+            return (*f, None);
+        }
         let mut excluded = 0u8;
         for (k, cell) in self.cells.iter_mut().enumerate() {
             cell.clear = if suspect & (1 << k) != 0 {
