@@ -368,7 +368,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         }
         let foot_moment = chain.foot.mass * g * chain.foot.com.x;
         let (mut q_in, mut qd_in) = (input.q, input.qd);
-        let mut forces = cfg.calibration.apply(&input.corner_forces);
+        let forces = cfg.calibration.apply(&input.corner_forces);
         let mut cop = center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
         if let Some(d) = self.faults.as_mut() {
             // Only a loaded foot's cells are judged: readings that overflow are flagged as
@@ -376,7 +376,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             if joints_ok && matches!(cop, CopReading::Loaded(_)) {
                 // The first moment eq. (6) expects, sum f x = m_0 g x_0 - phi1 F_T - tau_0,
                 // with the last tick's F_T and the torque commanded over the hold.
-                let ft = d.held.map_or(T::zero(), |o| o.tangential_force);
+                let ft = d.held.as_ref().map_or(T::zero(), |o| o.tangential_force);
                 let moment = input
                     .torques
                     .first()
@@ -397,11 +397,10 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                         y: T::zero(),
                         normal_force,
                     }),
-                    None if s.forces != forces => {
-                        forces = s.forces;
-                        center_of_pressure(&chain.foot, &forces, cfg.min_normal_force)
-                    }
-                    None => cop,
+                    None => match s.forces {
+                        Some(used) => center_of_pressure(&chain.foot, &used, cfg.min_normal_force),
+                        None => cop,
+                    },
                 };
             }
         }

@@ -104,8 +104,9 @@ impl<T: Real> CellMonitor<T> {
     }
 
     /// Screens the `raw` and calibrated readings `f` (N, finite). `moment` is the model's
-    /// `sum f x` of eq. (6), N m. Returns the forces to use (an excluded cell replaced by
-    /// its partner) and, in safe mode, the model's `(CoP x, F_N)`.
+    /// `sum f x` of eq. (6), N m. Returns the forces to use with an excluded cell replaced by
+    /// its partner (`None`: every cell believed, `f` as it is) and, in safe mode, the model's
+    /// `(CoP x, F_N)`.
     ///
     /// The cells are handled as bit masks (bit `k` for cell `k`), and the residuals and the
     /// substitution are computed only when a check fails: a healthy tick costs the stuck,
@@ -116,13 +117,13 @@ impl<T: Real> CellMonitor<T> {
         f: &[T; 4],
         moment: Option<T>,
         status: &mut Status,
-    ) -> ([T; 4], Option<(T, T)>) {
+    ) -> (Option<[T; 4]>, Option<(T, T)>) {
         let previous = core::mem::replace(&mut self.previous, *raw);
         let previous_force = core::mem::replace(&mut self.previous_force, *f);
         if self.settling > 0 {
             // The first `clear_time` of load: the contact settles, nothing is judged.
             self.settling -= 1;
-            return (*f, None);
+            return (None, None);
         }
         // Stuck: a loaded cell bit-identical while another cell changed. A spike: a change of
         // more than a quarter of the weight in one tick (the partner of an excluded cell has
@@ -196,7 +197,7 @@ impl<T: Real> CellMonitor<T> {
 
         if suspect == 0 && self.excluded == 0 {
             // Every cell believed, and none suspect now: nothing to count down.
-            return (*f, None);
+            return (None, None);
         }
         let mut excluded = 0u8;
         for (k, cell) in self.cells.iter_mut().enumerate() {
@@ -211,7 +212,7 @@ impl<T: Real> CellMonitor<T> {
         }
         self.excluded = excluded;
         if excluded == 0 {
-            return (*f, None);
+            return (None, None);
         }
         self.substitute(f, moment, excluded, status)
     }
@@ -240,7 +241,7 @@ impl<T: Real> CellMonitor<T> {
         moment: Option<T>,
         excluded: u8,
         status: &mut Status,
-    ) -> ([T; 4], Option<(T, T)>) {
+    ) -> (Option<[T; 4]>, Option<(T, T)>) {
         status.insert(Status::cells(excluded));
         let mut used = *f;
         let mut safe = false;
@@ -262,13 +263,13 @@ impl<T: Real> CellMonitor<T> {
             }
         }
         if !safe {
-            return (used, None);
+            return (Some(used), None);
         }
         // No lever arm left in x: the weight and eq. (6).
         status.remove(Status::CELLS_DEGRADED);
         status.insert(Status::SAFE_MODE);
         let x = moment.map_or(T::zero(), |m| m / self.weight);
         let x = if x.is_finite() { x } else { T::zero() };
-        (used, Some((x, self.weight)))
+        (Some(used), Some((x, self.weight)))
     }
 }

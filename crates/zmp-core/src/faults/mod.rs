@@ -136,8 +136,9 @@ pub(crate) struct Screened<T, const N: usize> {
     pub q: [T; N],
     /// Joint rates to use, rad/s.
     pub qd: [T; N],
-    /// Calibrated corner forces to use, N (an excluded cell replaced by its partner).
-    pub forces: [T; 4],
+    /// Calibrated corner forces to use, N, with an excluded cell replaced by its partner;
+    /// `None` when every cell is believed (the readings as they are).
+    pub forces: Option<[T; 4]>,
     /// In safe mode, the centre of pressure `(x, F_N)` from the model (m, N).
     pub safe: Option<(T, T)>,
 }
