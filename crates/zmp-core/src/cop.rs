@@ -111,12 +111,27 @@ pub fn center_of_pressure<T: Real>(
     forces: &[T; 4],
     min_normal_force: T,
 ) -> CopReading<T> {
+    // Checked before the clamp, which would turn -inf into 0.
+    if !all_finite(*forces) {
+        return CopReading::Invalid;
+    }
+    let clamped = forces.map(|f| if f < T::zero() { T::zero() } else { f });
+    calibrated_center_of_pressure(foot, &clamped, min_normal_force)
+}
+
+/// [`center_of_pressure`] of forces already clamped at zero, as [`Calibration::apply`] gives
+/// them (each `>= 0` or not finite): the controller's tick, which skips the second clamp.
+#[inline]
+pub(crate) fn calibrated_center_of_pressure<T: Real>(
+    foot: &Foot<T>,
+    forces: &[T; 4],
+    min_normal_force: T,
+) -> CopReading<T> {
     if !all_finite(*forces) {
         return CopReading::Invalid;
     }
     let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
-    for (f, c) in forces.iter().zip(foot.corners.iter()) {
-        let f = if *f < T::zero() { T::zero() } else { *f };
+    for (&f, c) in forces.iter().zip(foot.corners.iter()) {
         total += f;
         mx += f * c.x;
         my += f * c.y;

@@ -76,7 +76,7 @@ use tangential::TangentialEstimate;
 use crate::{
     CenterOfPressure, Chain, CopReading, JointState, Real, Status,
     ankle::ankle_torque_for_point_p,
-    cop::center_of_pressure,
+    cop::calibrated_center_of_pressure,
     estimator::JointEstimator,
     faults::FaultDetector,
     forward_kinematics,
@@ -369,7 +369,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let foot_moment = chain.foot.mass * g * chain.foot.com.x;
         let (mut q_in, mut qd_in) = (input.q, input.qd);
         let forces = cfg.calibration.apply(&input.corner_forces);
-        let mut cop = center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
+        let mut cop = calibrated_center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
         if let Some(d) = self.faults.as_mut() {
             // Only a loaded foot's cells are judged: readings that overflow are flagged as
             // such, and an unloaded foot stays unloaded whatever the cells' history.
@@ -398,7 +398,9 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                         normal_force,
                     }),
                     None => match s.forces {
-                        Some(used) => center_of_pressure(&chain.foot, &used, cfg.min_normal_force),
+                        Some(used) => {
+                            calibrated_center_of_pressure(&chain.foot, &used, cfg.min_normal_force)
+                        }
                         None => cop,
                     },
                 };

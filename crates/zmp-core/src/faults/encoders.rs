@@ -123,6 +123,15 @@ fn step<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, q: T, qd: T, status: &mut 
     let predicted = joint.angle + motion;
     let corrected = q - joint.offset;
     let plausible = m.max_step * T::lit(PLAUSIBLE_STEPS);
+    let error = corrected - predicted;
+    if q != joint.raw && joint.clear == 0 && !joint.stale && error.abs() <= m.max_step {
+        // The common tick, decided by the tests below in one: a fresh count where the
+        // prediction says (a finite error, so both are finite), the encoder trusted.
+        if motion.abs() <= plausible {
+            joint.unchanged = 0;
+            return (corrected, qd);
+        }
+    }
     if !(all_finite([predicted, corrected])
         && motion.abs() <= plausible
         && (corrected - predicted).abs() <= plausible)
