@@ -79,7 +79,11 @@ const F32_REDUCTION_LIMIT: f32 = 8192.0;
 /// a rounded argument), at most 2 ulp for `sin` of `|x| < 0.7`, and at most 1.2e-7 absolute
 /// over the whole finite range.
 pub fn sin_cos_f32(x: f32) -> (f32, f32) {
-    let (n, r) = if x.abs() <= F32_REDUCTION_LIMIT {
+    let (n, r) = if x.abs() < 0.785 {
+        // `x 2/pi + 1/2 < 1`: the reduction below gives `n = 0` and `r = x` exactly; skip it
+        // (a joint's pitch is usually here).
+        (0, x)
+    } else if x.abs() <= F32_REDUCTION_LIMIT {
         const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
         const PIO2_1: f32 = 1.570_312_5;
         const PIO2_2: f32 = 4.837_513e-4;
