@@ -36,14 +36,6 @@ impl Real for f64 {
     fn lit(x: f64) -> Self {
         x
     }
-
-    /// `libm::sincos`: one argument reduction for both (fdlibm's kernels, under 1 ulp), and
-    /// the same bits with or without std (std's `sin_cos` makes two calls into the
-    /// platform's libm, whose last bits differ between platforms).
-    #[inline]
-    fn sin_cos_rad(self) -> (Self, Self) {
-        libm::sincos(self)
-    }
 }
 
 /// `true` if every value is finite, by one floating-point test: `v * 0` is `±0` for a finite
@@ -162,32 +154,6 @@ fn reduce_large(x: f32) -> (i32, f32) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The f64 `sin_cos_rad` (`libm::sincos`) is within 1 ulp of std's `sin` and `cos`
-    /// (each under 1 ulp of the true value) from 0 to ±1e6 rad, the reduced and the
-    /// unreduced range, and gives NaN for infinities and NaN.
-    #[test]
-    fn f64_sin_cos_agrees_with_std_within_one_ulp() {
-        let ulps = |a: f64, b: f64| (a.to_bits() as i64).abs_diff(b.to_bits() as i64);
-        for k in -200_000i32..=200_000 {
-            let x = f64::from(k) * 1e-5 * (1.0 + f64::from(k.unsigned_abs() % 7));
-            let big = x * 1e5 / 3.0;
-            for x in [x, big] {
-                let (s, c) = Real::sin_cos_rad(x);
-                let (ws, wc) = (x.sin(), x.cos());
-                // Near a zero of sin or cos an ulp of the result is tiny: compare absolutely.
-                let close = |a: f64, b: f64| ulps(a, b) <= 1 || (a - b).abs() <= 2.3e-16;
-                assert!(
-                    close(s, ws) && close(c, wc),
-                    "x = {x:e}: ({s}, {c}) vs ({ws}, {wc})"
-                );
-            }
-        }
-        for x in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
-            let (s, c) = Real::sin_cos_rad(x);
-            assert!(s.is_nan() && c.is_nan());
-        }
-    }
 
     /// `all_finite` agrees with `iter().all(is_finite)` on every pair and triple of the
     /// special values (zeros of both signs, subnormals, the extremes, infinities, NaN) and
