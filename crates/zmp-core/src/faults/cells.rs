@@ -110,7 +110,7 @@ impl<T: Real> CellMonitor<T> {
     ///
     /// The cells are handled as bit masks (bit `k` for cell `k`), and the residuals and the
     /// substitution are computed only when a check fails: a healthy tick costs the stuck,
-    /// spike and pair tests alone (~100 instructions on a Cortex-M4F).
+    /// spike and pair tests alone.
     pub fn screen(
         &mut self,
         raw: &[T; 4],
@@ -246,7 +246,6 @@ impl<T: Real> CellMonitor<T> {
         let mut used = *f;
         let mut safe = false;
         for &(a, b) in &self.pairs {
-            let (a, b) = (a & 3, b & 3);
             for (k, partner) in [(a, b), (b, a)] {
                 let (k, partner) = (k & 3, partner & 3);
                 if excluded & (1 << k) == 0 {

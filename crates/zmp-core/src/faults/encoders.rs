@@ -124,17 +124,20 @@ fn step<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, q: T, qd: T, status: &mut 
     let corrected = q - joint.offset;
     let plausible = m.max_step * T::lit(PLAUSIBLE_STEPS);
     let error = corrected - predicted;
-    if q != joint.raw && joint.clear == 0 && !joint.stale && error.abs() <= m.max_step {
+    if q != joint.raw
+        && joint.clear == 0
+        && !joint.stale
+        && error.abs() <= m.max_step
+        && motion.abs() <= plausible
+    {
         // The common tick, decided by the tests below in one: a fresh count where the
         // prediction says (a finite error, so both are finite), the encoder trusted.
-        if motion.abs() <= plausible {
-            joint.unchanged = 0;
-            return (corrected, qd);
-        }
+        joint.unchanged = 0;
+        return (corrected, qd);
     }
     if !(all_finite([predicted, corrected])
         && motion.abs() <= plausible
-        && (corrected - predicted).abs() <= plausible)
+        && error.abs() <= plausible)
     {
         // No motion the checks reason about (a hostile reading was trusted, a jump too
         // large to be lost counts, or the offset overflowed): the history restarts here.
@@ -159,11 +162,11 @@ fn step<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, q: T, qd: T, status: &mut 
         joint.resync = true;
         return hold(m, joint, corrected);
     }
-    if !joint.resync && (corrected - predicted).abs() > m.max_step {
+    if !joint.resync && error.abs() > m.max_step {
         // An impossible jump: absorb it as an offset. (Not within `clear_time` of a
         // re-synchronisation: the rate behind the prediction is the stale spell's, and the
         // counts that follow are right.)
-        joint.offset += corrected - predicted;
+        joint.offset += error;
         status.insert(Status::ENCODER_JUMP);
         return hold(m, joint, predicted);
     }
