@@ -38,17 +38,33 @@ impl<T: Real> Calibration<T> {
     /// zero (noise around an unloaded cell) is taken as zero. Non-finite values pass through
     /// so the caller can flag them.
     pub fn apply(&self, raw: &[T; 4]) -> [T; 4] {
-        let mut out = [T::zero(); 4];
-        let cells = self.gain.iter().zip(self.offset.iter()).zip(raw.iter());
-        for (o, ((gain, offset), raw)) in out.iter_mut().zip(cells) {
-            let f = *gain * (*raw - *offset);
-            // `all_finite([f])` is `f.is_finite()`; `is_finite() && < 0` compiles to integer
-            // range tests of the bits (~8 instructions a cell more on a Cortex-M4F).
-            *o = if f < T::zero() && all_finite([f]) {
+        // `all_finite([f])` is `f.is_finite()`; `is_finite() && < 0` compiles to integer
+        // range tests of the bits (~8 instructions a cell more on a Cortex-M4F).
+        self.products(raw).map(|f| {
+            if f < T::zero() && all_finite([f]) {
                 T::zero()
             } else {
                 f
-            };
+            }
+        })
+    }
+
+    /// [`Self::apply`] for the controller's tick: the calibrated forces (N, each `>= 0`) if
+    /// every one is finite, `None` otherwise. One finiteness test for the four cells instead
+    /// of one per negative cell; the values are [`Self::apply`]'s bit for bit.
+    #[inline]
+    pub(crate) fn apply_finite(&self, raw: &[T; 4]) -> Option<[T; 4]> {
+        let f = self.products(raw);
+        all_finite(f).then(|| f.map(|f| if f < T::zero() { T::zero() } else { f }))
+    }
+
+    /// `gain_k (raw_k - offset_k)` of each cell, N, not clamped.
+    #[inline]
+    fn products(&self, raw: &[T; 4]) -> [T; 4] {
+        let mut out = [T::zero(); 4];
+        let cells = self.gain.iter().zip(self.offset.iter()).zip(raw.iter());
+        for (o, ((gain, offset), raw)) in out.iter_mut().zip(cells) {
+            *o = *gain * (*raw - *offset);
         }
         out
     }
@@ -119,17 +135,15 @@ pub fn center_of_pressure<T: Real>(
     calibrated_center_of_pressure(foot, &clamped, min_normal_force)
 }
 
-/// [`center_of_pressure`] of forces already clamped at zero, as [`Calibration::apply`] gives
-/// them (each `>= 0` or not finite): the controller's tick, which skips the second clamp.
+/// [`center_of_pressure`] of forces already checked finite and clamped at zero, as
+/// [`Calibration::apply_finite`] gives them: the controller's tick, which skips the second
+/// test and clamp. (`Invalid` still comes out when the sum or the moments overflow.)
 #[inline]
 pub(crate) fn calibrated_center_of_pressure<T: Real>(
     foot: &Foot<T>,
     forces: &[T; 4],
     min_normal_force: T,
 ) -> CopReading<T> {
-    if !all_finite(*forces) {
-        return CopReading::Invalid;
-    }
     let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
     for (&f, c) in forces.iter().zip(foot.corners.iter()) {
         total += f;

@@ -158,6 +158,40 @@ pub struct MomentumController<T, const N: usize> {
     faults: Option<FaultDetector<T, N>>,
     /// The joint state the last tick used, `(q, q_dot)` (rad, rad/s).
     joints: ([T; N], [T; N]),
+    derived: Derived<T>,
+}
+
+/// What the tick needs of the model and the configuration that does not change between
+/// ticks, computed once in [`MomentumController::new`] and
+/// [`MomentumController::set_config`] (the same expressions the tick would evaluate, so the
+/// same bits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Derived<T> {
+    /// The foot's own gravity moment about the ankle, `m_0 g x_0`, N m (eq. 6).
+    foot_moment: T,
+    /// The ZMP range the law may ask for, heel + margin to toe - margin, m.
+    zmp_range: (T, T),
+    /// The chain's total mass `M`, kg (the posture loop's).
+    total_mass: T,
+    /// The posture loop's rate `lambda` for the gain in force, 1/s (0 without the loop).
+    posture_rate: T,
+}
+
+impl<T: Real> Derived<T> {
+    fn new<const N: usize>(chain: &Chain<T, N>, config: &ControllerConfig<T>) -> Self {
+        let sole = &chain.foot.sole;
+        Self {
+            foot_moment: chain.foot.mass * chain.gravity * chain.foot.com.x,
+            zmp_range: (
+                sole.heel + config.sole_margin,
+                sole.toe - config.sole_margin,
+            ),
+            total_mass: chain.total_mass(),
+            posture_rate: config
+                .posture
+                .map_or(T::zero(), |p| p.rate_for(config.gain)),
+        }
+    }
 }
 
 fn finite_all<T: Real>(values: &[T]) -> bool {
@@ -187,6 +221,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             observer: None,
             faults: None,
             joints: ([T::zero(); N], [T::zero(); N]),
+            derived: Derived::new(&chain, &config),
             config,
         };
         ctl.reset();
@@ -212,6 +247,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let dt_changed = config.dt != old.dt;
         self.inv_dt = T::one() / config.dt;
         self.config = config;
+        self.derived = Derived::new(&self.chain, &config);
         if config.tangential_force != old.tangential_force || dt_changed {
             self.tangential = TangentialEstimate::new(config.tangential_force, config.dt);
         }
@@ -366,11 +402,14 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         if !input.k_ref.is_finite() {
             status.insert(Status::INVALID_REFERENCE);
         }
-        let foot_moment = chain.foot.mass * g * chain.foot.com.x;
+        let foot_moment = self.derived.foot_moment;
         let (mut q_in, mut qd_in) = (input.q, input.qd);
-        let forces = cfg.calibration.apply(&input.corner_forces);
-        let mut cop = calibrated_center_of_pressure(&chain.foot, &forces, cfg.min_normal_force);
-        if let Some(d) = self.faults.as_mut() {
+        let forces = cfg.calibration.apply_finite(&input.corner_forces);
+        let mut cop = match &forces {
+            Some(f) => calibrated_center_of_pressure(&chain.foot, f, cfg.min_normal_force),
+            None => CopReading::Invalid,
+        };
+        if let (Some(d), Some(forces)) = (self.faults.as_mut(), &forces) {
             // Only a loaded foot's cells are judged: readings that overflow are flagged as
             // such, and an unloaded foot stays unloaded whatever the cells' history.
             if joints_ok && matches!(cop, CopReading::Loaded(_)) {
@@ -386,7 +425,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                     &input.q,
                     &input.qd,
                     &input.corner_forces,
-                    &forces,
+                    forces,
                     moment,
                     &mut status,
                 );
@@ -423,7 +462,9 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                 (z, z, z)
             }
         };
-        let mut out = TickOutput {
+        // The outputs measured from the cells; the rest is assembled at each return (one
+        // store per field, not a zeroed output filled in).
+        let measured = TickOutput {
             cop_x,
             cop_y,
             normal_force,
@@ -431,7 +472,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         };
         if !joints_ok {
             self.forget_motion();
-            return out;
+            return measured;
         }
 
         // The joint state: the encoders as they come, or the estimator's.
@@ -476,30 +517,46 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                 ft.is_finite().then_some(ft)
             }),
         };
-        out.momentum = finite_or_zero(momentum, &mut status);
-        out.gravity_moment = finite_or_zero(gravity, &mut status);
-        out.tangential_force = tangential.unwrap_or_else(|| {
+        // One test for both in the common tick.
+        let (momentum_out, gravity_out) = if finite_all(&[momentum, gravity]) {
+            (momentum, gravity)
+        } else {
+            (
+                finite_or_zero(momentum, &mut status),
+                finite_or_zero(gravity, &mut status),
+            )
+        };
+        let tangential_out = tangential.unwrap_or_else(|| {
             status.insert(Status::OVERFLOW);
             T::zero()
         });
         let k_ref = match cfg.posture {
             Some(p) if input.k_ref.is_finite() => {
-                let mass = chain.total_mass();
                 let com = crate::momentum::center_of_mass(chain, &state);
-                let rate = p.rate_for(cfg.gain);
+                let (mass, rate) = (self.derived.total_mass, self.derived.posture_rate);
                 posture_reference(input.k_ref, mass, com, cfg.phi1, p.x_ref, rate)
             }
             _ => input.k_ref,
         };
-        if input.k_ref.is_finite() {
-            out.momentum_reference = finite_or_zero(k_ref, &mut status);
-        }
-        out.status = status;
+        let momentum_reference = if input.k_ref.is_finite() {
+            finite_or_zero(k_ref, &mut status)
+        } else {
+            T::zero()
+        };
+        // The outputs of a tick whose law is not applied, with the tangential force given.
+        let unapplied = |status: Status, tangential_force: T| TickOutput {
+            momentum: momentum_out,
+            gravity_moment: gravity_out,
+            tangential_force,
+            momentum_reference,
+            status,
+            ..measured
+        };
         if !status.law_applied() {
             if let Some((o, _)) = self.observer.as_mut() {
                 *o = DisturbanceObserver::new();
             }
-            return out;
+            return unapplied(status, tangential_out);
         }
         let disturbance = match self.observer.as_mut() {
             Some((o, a)) => match o.update(momentum, self.inv_dt, *a, cfg.torque_limit) {
@@ -512,13 +569,13 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             None => T::zero(),
         };
 
-        let normal = out.normal_force;
+        let normal = normal_force;
         // The torque is held for one tick while the body moves on and gravity's moment
         // drifts at dG/dt = g P_x. The law uses its mean over the hold, G + g P_x dt / 2;
         // with G alone the loop settles off K_ref by about g dt / (2 z_com) K_ref.
         let gravity_hold = gravity + g * momentum_x * cfg.dt * T::lit(0.5);
         let delta_law =
-            (gravity_hold + disturbance + cfg.gain * (momentum - out.momentum_reference)) / normal;
+            (gravity_hold + disturbance + cfg.gain * (momentum - momentum_reference)) / normal;
         let tangential = match model_tangential {
             // eq. (6) at the law's point, tau = m_0 g x_0 - phi1 F_T - F_N delta', with
             // F_T = f0 + c tau: tau = (m_0 g x_0 - phi1 f0 - F_N delta') / (1 + phi1 c).
@@ -526,20 +583,14 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                 let torque =
                     (foot_moment - cfg.phi1 * f0 - normal * delta_law) / (T::one() + cfg.phi1 * c);
                 let ft = f0 + c * torque;
-                if ft.is_finite() {
-                    ft
-                } else {
-                    out.tangential_force
-                }
+                if ft.is_finite() { ft } else { tangential_out }
             }
-            None => out.tangential_force,
+            None => tangential_out,
         };
-        out.tangential_force = tangential;
         let reaction = GroundReaction { tangential, normal };
         let h = chain.foot.ankle_height;
         let shift = (cfg.phi1 - h) * tangential / normal;
-        let sole = &chain.foot.sole;
-        let (lo, hi) = (sole.heel + cfg.sole_margin, sole.toe - cfg.sole_margin);
+        let (lo, hi) = self.derived.zmp_range;
         let zmp_law = delta_law + shift;
         let zmp = zmp_law.clamp(lo, hi);
         if zmp != zmp_law {
@@ -560,12 +611,12 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             // non-finite torque. The law is not applied, so it neither clamped nor saturated.
             status.insert(Status::OVERFLOW);
             status.remove(Status::CLAMPED | Status::SATURATED);
-            out.status = status;
             if let Some((o, _)) = self.observer.as_mut() {
                 *o = DisturbanceObserver::new();
             }
-            return out;
+            return unapplied(status, tangential);
         }
+        let mut disturbance_out = T::zero();
         if let Some((o, _)) = self.observer.as_mut() {
             // The rate the model predicts under the torque commanded: G - F_N delta'_actual,
             // with F_N delta'_actual = m_0 g x_0 - phi1 F_T - tau (eq. 6).
@@ -576,13 +627,22 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             } else {
                 *o = DisturbanceObserver::new();
             }
-            out.disturbance = disturbance;
+            disturbance_out = disturbance;
         }
-        out.delta_prime_law = delta_law;
-        out.delta_prime = delta;
-        out.zmp_command = zmp_command;
-        out.ankle_torque = torque;
-        out.status = status;
-        out
+        TickOutput {
+            ankle_torque: torque,
+            momentum: momentum_out,
+            delta_prime_law: delta_law,
+            delta_prime: delta,
+            zmp_command,
+            cop_x,
+            cop_y,
+            normal_force,
+            tangential_force: tangential,
+            gravity_moment: gravity_out,
+            momentum_reference,
+            disturbance: disturbance_out,
+            status,
+        }
     }
 }

@@ -155,10 +155,15 @@ impl<T: Real> CellMonitor<T> {
             }
             self.holding = holding;
         }
+        // The sum of the changes first: rounding is monotonic, so its rounded value is at
+        // least the largest change, and the per-cell tests run only when it exceeds the step.
+        let changes = f.iter().zip(&previous_force).map(|(&f, &p)| (f - p).abs());
         let mut spiked = 0u8;
-        for (k, (&f, &before)) in f.iter().zip(&previous_force).enumerate() {
-            if (f - before).abs() > self.max_step {
-                spiked |= 1 << k;
+        if changes.clone().fold(T::zero(), |a, d| a + d) > self.max_step {
+            for (k, d) in changes.enumerate() {
+                if d > self.max_step {
+                    spiked |= 1 << k;
+                }
             }
         }
         if stuck != 0 {
@@ -166,30 +171,14 @@ impl<T: Real> CellMonitor<T> {
         }
         let mut suspect = stuck | spiked;
 
-        // Implausible: a pair that disagrees; the model's residuals say which cell.
-        let mut disagree = false;
-        for (&(a, b), &lever) in self.pairs.iter().zip(&self.lever) {
-            let (a, b) = (a & 3, b & 3);
-            let (fa, fb) = (at(f, a), at(f, b));
-            let diff = fa - fb;
-            if diff.abs() <= self.tolerance + self.relative * (fa + fb) * T::lit(0.5) {
-                continue;
-            }
-            disagree = true;
-            // One of the pair already out: it is the faulty one. Otherwise the model decides.
-            let out = suspect | self.excluded;
-            let blame = match (out & (1 << a) != 0, out & (1 << b) != 0) {
-                (true, false) => a,
-                (false, true) => b,
-                _ => {
-                    if diff * self.along_fault(f, moment, lever) > T::zero() {
-                        a
-                    } else {
-                        b
-                    }
-                }
-            };
-            suspect |= 1 << blame;
+        // Implausible: a pair that disagrees; the model's residuals say which cell. The
+        // common tick only tests that both pairs agree.
+        let disagree = self.pairs.iter().any(|&(a, b)| {
+            let (fa, fb) = (at(f, a & 3), at(f, b & 3));
+            !self.agree(fa, fb)
+        });
+        if disagree {
+            suspect |= self.blame(f, moment, suspect);
         }
         if disagree || spiked != 0 {
             status.insert(Status::CELL_IMPLAUSIBLE);
@@ -215,6 +204,44 @@ impl<T: Real> CellMonitor<T> {
             return (None, None);
         }
         self.substitute(f, moment, excluded, status)
+    }
+
+    /// `true` if the two cells of a pair (N) agree within `tolerance + relative` of their
+    /// mean.
+    #[inline]
+    fn agree(&self, fa: T, fb: T) -> bool {
+        (fa - fb).abs() <= self.tolerance + self.relative * (fa + fb) * T::lit(0.5)
+    }
+
+    /// The cells to blame in the pairs that disagree (bit `k` for cell `k`): one of a pair
+    /// already `out` (suspect now or excluded) is the faulty one; otherwise the model's
+    /// residual decides. Out of line and cold: only a tick with a disagreeing pair gets here
+    /// (inlined, the compiler hoisted the residuals into every tick).
+    #[cold]
+    #[inline(never)]
+    fn blame(&self, f: &[T; 4], moment: Option<T>, suspect: u8) -> u8 {
+        let mut blamed = 0u8;
+        for (&(a, b), &lever) in self.pairs.iter().zip(&self.lever) {
+            let (a, b) = (a & 3, b & 3);
+            let (fa, fb) = (at(f, a), at(f, b));
+            if self.agree(fa, fb) {
+                continue;
+            }
+            let out = suspect | self.excluded;
+            let blame = match (out & (1 << a) != 0, out & (1 << b) != 0) {
+                (true, false) => a,
+                (false, true) => b,
+                _ => {
+                    if (fa - fb) * self.along_fault(f, moment, lever) > T::zero() {
+                        a
+                    } else {
+                        b
+                    }
+                }
+            };
+            blamed |= 1 << blame;
+        }
+        blamed
     }
 
     /// The residual of a fault on the pair of `lever = x_p / l²` (1/m) projected on its

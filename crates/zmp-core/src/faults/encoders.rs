@@ -55,6 +55,8 @@ impl<T: Real> Joint<T> {
 struct Limits<T> {
     dt: T,
     max_step: T,
+    /// `PLAUSIBLE_STEPS max_step`, rad.
+    plausible: T,
     stale_motion: T,
     /// The low-pass coefficient of the detector's rate, `w / (1 + w)`, `w = 2 pi f_c dt`.
     alpha: T,
@@ -77,6 +79,7 @@ impl<T: Real, const N: usize> EncoderMonitor<T, N> {
             limits: Limits {
                 dt,
                 max_step: config.max_angle_step,
+                plausible: config.max_angle_step * T::lit(PLAUSIBLE_STEPS),
                 stale_motion: config.stale_motion,
                 alpha: w / (T::one() + w),
                 clear_ticks,
@@ -118,26 +121,65 @@ impl<T: Real, const N: usize> EncoderMonitor<T, N> {
 }
 
 /// One joint's tick: the angle (rad) and rate (rad/s) to use for the reading `(q, qd)`.
+#[inline]
 fn step<T: Real>(m: &Limits<T>, joint: &mut Joint<T>, q: T, qd: T, status: &mut Status) -> (T, T) {
     let motion = joint.rate * m.dt;
     let predicted = joint.angle + motion;
     let corrected = q - joint.offset;
-    let plausible = m.max_step * T::lit(PLAUSIBLE_STEPS);
     let error = corrected - predicted;
     if q != joint.raw
         && joint.clear == 0
         && !joint.stale
         && error.abs() <= m.max_step
-        && motion.abs() <= plausible
+        && motion.abs() <= m.plausible
     {
         // The common tick, decided by the tests below in one: a fresh count where the
         // prediction says (a finite error, so both are finite), the encoder trusted.
         joint.unchanged = 0;
         return (corrected, qd);
     }
+    let prediction = Prediction {
+        motion,
+        predicted,
+        corrected,
+        error,
+    };
+    uncommon_step(m, joint, q, qd, &prediction, status)
+}
+
+/// The prediction of one joint's angle this tick, rad.
+struct Prediction<T> {
+    /// `rate dt`, the motion the last trusted rate predicts.
+    motion: T,
+    /// `angle + motion`.
+    predicted: T,
+    /// The reading less the absorbed jumps.
+    corrected: T,
+    /// `corrected - predicted`.
+    error: T,
+}
+
+/// [`step`] for a tick that is not the common one (a repeated or implausible count, an
+/// encoder not trusted): out of line and cold, so the common tick stays short.
+#[cold]
+#[inline(never)]
+fn uncommon_step<T: Real>(
+    m: &Limits<T>,
+    joint: &mut Joint<T>,
+    q: T,
+    qd: T,
+    p: &Prediction<T>,
+    status: &mut Status,
+) -> (T, T) {
+    let Prediction {
+        motion,
+        predicted,
+        corrected,
+        error,
+    } = *p;
     if !(all_finite([predicted, corrected])
-        && motion.abs() <= plausible
-        && error.abs() <= plausible)
+        && motion.abs() <= m.plausible
+        && error.abs() <= m.plausible)
     {
         // No motion the checks reason about (a hostile reading was trusted, a jump too
         // large to be lost counts, or the offset overflowed): the history restarts here.
