@@ -83,7 +83,7 @@ fn estimator_removes_the_encoder_chatter() {
         "the noise must show"
     );
     assert!(
-        jitter(&est) < 4.0 * jitter(&ideal),
+        jitter(&est) <= 3.0 * jitter(&ideal),
         "jitter {:e}",
         jitter(&est)
     );

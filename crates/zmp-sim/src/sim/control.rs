@@ -12,7 +12,7 @@
 //!   zero. Outside the law and ZMP modes the logged `zmp_command` is the ZMP the torque
 //!   produces (eq. 5 inverted).
 //! - **Joints above the ankle**: each a PID servo ([`Servo`]) on its encoder (with fault
-//!   detection on, on the controller's screened joint state) following its reference, `tau = kp e + ki int e dt + kd (qd_ref - qd)` with `e = q_ref - q`.
+//!   detection or the estimator on, on the controller's joint state) following its reference, `tau = kp e + ki int e dt + kd (qd_ref - qd)` with `e = q_ref - q`.
 
 use zmp_core::any::MAX_LINKS;
 use zmp_core::{
@@ -134,9 +134,11 @@ impl Simulation {
         s.normal_force = out.normal_force;
         s.tangential_force = out.tangential_force;
         s.status = out.status.bits();
-        // With fault detection on, the servos read the joint state the controller screened (a
-        // stale or jumping encoder would otherwise drive them too).
-        let (q, qd) = if config.fault_detection.is_some() {
+        // With fault detection or the estimator on, the servos read the joint state the
+        // controller uses, as a robot's firmware would: a stale or jumping encoder would
+        // otherwise drive them too, and a servo's `kd qd` on the raw quantised counts makes
+        // a noisy knee torque that reaches the ankle's `F_T` through the estimator's model.
+        let (q, qd) = if config.fault_detection.is_some() || config.estimator.is_some() {
             self.controller.joint_state()
         } else {
             (q, qd)
