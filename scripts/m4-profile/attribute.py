@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Attributes the instructions QEMU executed inside the firmware's `tick` to zmp source lines.
 
-Usage: attribute.py ELF QEMU_LOG OUT_DIR TOP  (called by scripts/m4-profile/run)
+Usage: attribute.py ELF QEMU_LOG OUT_DIR TOP SKIP  (called by scripts/m4-profile/run;
+SKIP ticks are executed before counting starts)
 
 The log holds `in_asm` blocks (each translated block's instructions, once per translation) and
 `exec` lines (one per execution of a block, with its start address; `nochain` makes that
@@ -14,7 +15,7 @@ import re
 import subprocess
 import sys
 
-elf, log, out, top = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+elf, log, out, top, skip = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
 
 
 def symbols():
@@ -56,8 +57,9 @@ with open(log, errors="replace") as f:
             current = None
             pc = int(m.group(1), 16)
             if pc == tick[0]:
-                inside = True
-                ticks += 1
+                skip -= 1
+                inside = skip < 0
+                ticks += inside
             elif inside and not (tick[0] <= pc < tick[1]) and function_of(pc).endswith(
                 "__cortex_m_rt_main"
             ):

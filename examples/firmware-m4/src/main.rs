@@ -51,9 +51,26 @@ fn tick(ctl: &mut MomentumController<f32, 2>, input: &TickInput<f32, 2>) -> Tick
     ctl.tick(input)
 }
 
-fn controller() -> MomentumController<f32, 2> {
-    // The paper's law with every addition on: posture loop, estimator, observer.
-    let config = ControllerConfig::for_chain(&vectors::LEG).with_additions();
+/// The configurations timed, on the same inputs: the last is the one the vectors check.
+const CONFIGS: [&str; 3] = [
+    "the paper's law",
+    "posture loop + estimator + observer",
+    "every addition + fault detection",
+];
+
+/// The controller of `CONFIGS[which]`.
+fn controller(which: usize) -> MomentumController<f32, 2> {
+    let base = ControllerConfig::for_chain(&vectors::LEG);
+    let config = match which {
+        // `for_chain` is the paper's law (every addition off).
+        0 => base,
+        1 => ControllerConfig {
+            fault_detection: None,
+            ..base.with_additions()
+        },
+        // The paper's law with every addition on: posture loop, estimator, observer, faults.
+        _ => base.with_additions(),
+    };
     match MomentumController::new(vectors::LEG, config) {
         Ok(c) => c,
         Err(_) => fail("the leg model or the configuration was refused"),
@@ -119,37 +136,41 @@ fn main() -> ! {
         core::mem::size_of::<MomentumController<f32, 2>>()
     );
 
-    // Timed pass: the ticks alone, then the same loop without the tick (its overhead);
-    // the closed-loop ticks (the law applied) and the special-path ticks apart.
-    let mut ctl = controller();
+    // Timed passes, one per configuration: the ticks alone, then the same loop without the
+    // tick (its overhead); the closed-loop ticks (the law applied) and the special-path ticks
+    // apart.
     let (law, special) = vectors::INPUTS.split_at(vectors::CLOSED_LOOP_TICKS);
-    for (what, rows) in [("closed-loop", law), ("special-path", special)] {
-        let timed = counts(|| {
-            for row in rows {
-                black_box(tick(&mut ctl, &input(black_box(row))));
-            }
-        });
-        let baseline = counts(|| {
-            for row in rows {
-                black_box(input(black_box(row)));
-            }
-        });
-        let n = rows.len() as u32;
-        let (gross, overhead) = (instructions(timed), instructions(baseline));
-        let net = gross.saturating_sub(overhead);
-        hprintln!(
-            "{} {} ticks: {} instructions ({} loop overhead): {}.{:02} per tick",
-            n,
-            what,
-            gross,
-            overhead,
-            net / n,
-            (net % n) * 100 / n
-        );
+    for (which, name) in CONFIGS.iter().enumerate() {
+        hprintln!("{}:", name);
+        let mut ctl = controller(which);
+        for (what, rows) in [("closed-loop", law), ("special-path", special)] {
+            let timed = counts(|| {
+                for row in rows {
+                    black_box(tick(&mut ctl, &input(black_box(row))));
+                }
+            });
+            let baseline = counts(|| {
+                for row in rows {
+                    black_box(input(black_box(row)));
+                }
+            });
+            let n = rows.len() as u32;
+            let (gross, overhead) = (instructions(timed), instructions(baseline));
+            let net = gross.saturating_sub(overhead);
+            hprintln!(
+                "  {} {} ticks: {} instructions ({} loop overhead): {}.{:02} per tick",
+                n,
+                what,
+                gross,
+                overhead,
+                net / n,
+                (net % n) * 100 / n
+            );
+        }
     }
 
     // Checked pass, from a fresh controller (the filter state matters).
-    let mut ctl = controller();
+    let mut ctl = controller(CONFIGS.len() - 1);
     let (mut bad, mut exact) = (0u32, 0u32);
     let mut worst_ulp = 0u32;
     let rows = vectors::INPUTS.iter().zip(vectors::OUTPUTS.iter());
