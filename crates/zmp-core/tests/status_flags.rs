@@ -125,7 +125,9 @@ fn debug_lists_the_names() {
 }
 
 /// With serde a status is its bits, a `u32`: the flag bytes and the widest value round-trip,
-/// a number past `u32` (or negative, or fractional) is refused.
+/// a number past `u32` (or negative, or fractional) is refused. (Needs the `serde` feature:
+/// `cargo test -p zmp-core --features serde`; the workspace's test run enables it.)
+#[cfg(feature = "serde")]
 #[test]
 fn serde_is_the_bits() {
     for bits in (0..=255u32).chain([1 << 31, u32::MAX]) {
