@@ -41,13 +41,22 @@ def _denull(x: Any) -> Any:
 
 @pytest.fixture(scope="session")
 def reference():
-    """Runs `cargo run -p zmp-py --example reference` (zmp-core called directly) on a dict of
-    inputs and returns its outputs, with JSON nulls turned back into NaN."""
+    """Runs zmp-py's `reference` example (zmp-core called directly) on a dict of inputs and
+    returns its outputs, with JSON nulls turned back into NaN. The example is the binary named
+    by `ZMP_REFERENCE` (scripts/test passes the one `cargo test --workspace` built from this
+    commit, which saves compiling the simulator's dependencies once more for `cargo run -p
+    zmp-py`, whose features differ), else `cargo run -p zmp-py --example reference`."""
     env = dict(os.environ)
+    built = env.get("ZMP_REFERENCE")
+    command = (
+        [built]
+        if built
+        else ["cargo", "run", "--quiet", "-p", "zmp-py", "--example", "reference"]
+    )
 
     def run(inputs: dict) -> dict:
         proc = subprocess.run(
-            ["cargo", "run", "--quiet", "-p", "zmp-py", "--example", "reference"],
+            command,
             cwd=ROOT,
             input=json.dumps(_jsonable(inputs)),
             capture_output=True,
