@@ -341,3 +341,26 @@ pub fn output(
         .map_err(|e| errors::input(format!("internal shape error: {e}")))?;
     Ok(array.into_pyarray(py).into_any().unbind())
 }
+
+/// Computes `K` numbers per sample for `batch` samples with `f(i)`, each number into its own
+/// column (`K` vectors of `T`, each an output array as it stands: no interleaved buffer to
+/// split), in [`chunked`] ranges like [`compute`].
+pub fn compute_columns<const K: usize, F>(
+    py: Python<'_>,
+    batch: Option<usize>,
+    f: F,
+) -> PyResult<[Vec<f64>; K]>
+where
+    F: Fn(usize) -> [f64; K] + Send + Sync,
+{
+    let t = batch.unwrap_or(1);
+    let mut out: [Vec<f64>; K] = core::array::from_fn(|_| Vec::with_capacity(t));
+    chunked(py, t, |range| {
+        for i in range {
+            for (column, v) in out.iter_mut().zip(f(i)) {
+                column.push(v);
+            }
+        }
+    })?;
+    Ok(out)
+}

@@ -13,6 +13,8 @@
 //! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
 //! - [`sim::run_scenario`]: a scenario in the rapier simulation, exactly as `zmp run`.
 //! - [`signals::signals`]: the signal table, the names of `run_scenario`'s samples.
+//! - [`model::load_model`], [`model::sim_defaults`]: the simulator's model and default
+//!   configuration as dicts (for building the same robot in another engine).
 //!
 //! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
 
@@ -20,6 +22,7 @@ mod arrays;
 mod controller;
 mod errors;
 mod leg;
+mod model;
 mod rig;
 mod shared;
 mod signals;
@@ -66,6 +69,8 @@ fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(sim::builtin_scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(signals::signals, m)?)?;
+    m.add_function(wrap_pyfunction!(model::load_model, m)?)?;
+    m.add_function(wrap_pyfunction!(model::sim_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

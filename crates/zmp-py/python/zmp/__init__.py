@@ -21,6 +21,8 @@ z = -h. SI units throughout.
 - ``run_scenario``: a TOML scenario (dict, text, path or built-in name) in the rapier
   simulation exactly as ``zmp run`` runs it; every signal back as numpy arrays.
 - ``signals``: the signal table: the name, unit and description of every sample column.
+- ``load_model``, ``sim_defaults``: the simulator's model (a URDF as zmp-sim loads it) and
+  its default configuration as dicts, to build the same robot in another engine.
 - ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
   ``ModelError``, ``InputError`` (each also a ``ValueError``), ``SimulationError`` (also a
   ``RuntimeError``), ``FileError`` (also an ``OSError``) and ``InternalError`` (also a
@@ -47,8 +49,10 @@ from ._zmp import (
     ZmpError,
     __version__,
     builtin_scenarios,
+    load_model,
     run_scenario,
     signals,
+    sim_defaults,
 )
 
 #: The status flags of a controller tick, as an ``enum.IntFlag`` built from zmp-core's bits:
@@ -85,6 +89,8 @@ __all__ = [
     "ZmpError",
     "__version__",
     "builtin_scenarios",
+    "load_model",
     "run_scenario",
     "signals",
+    "sim_defaults",
 ]

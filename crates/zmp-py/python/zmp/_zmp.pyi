@@ -109,6 +109,15 @@ class Leg:
         self, q: ArrayLike, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None
     ) -> FloatOrArray:
         """ZMP from motion (eqs. 3-4), m; NaN where F_N <= 0."""
+    def momentum_and_zmp(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: Optional[ArrayLike] = None,
+        phi1: Optional[float] = None,
+    ) -> Tuple[FloatOrArray, FloatOrArray]:
+        """(K_Psi (eq. 8, N m s), ZMP from motion (eqs. 3-4, m; NaN where F_N <= 0)) from one
+        forward kinematics per sample, bit for bit ``angular_momentum`` and ``zmp``."""
     def center_of_pressure(
         self, corner_forces: ArrayLike, min_normal_force: Optional[float] = None
     ) -> npt.NDArray[np.float64]:
@@ -280,3 +289,18 @@ def signals(joint_names: Sequence[str]) -> List[Dict[str, str]]:
     message path without its leading slash: ``momentum.true``, ``joints.knee.angle``,
     ``corner_forces.raw[0]``), ``topic``, ``field``, ``unit``, ``description`` and ``kind``
     (``float``, ``integer`` or ``boolean``)."""
+
+def load_model(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
+    """The simulator's model of a URDF file or ``"builtin:leg"`` as zmp-sim loads it: ``name``,
+    ``bodies`` (foot first: ``name``, ``mass`` kg, ``com`` (x, y, z) m, ``inertia`` 3x3 kg m^2
+    about the COM), ``joints`` (ankle first: ``name``, ``origin`` m, ``limits`` rad or None,
+    ``effort`` N m, ``damping`` N m s/rad, ``friction`` N m), ``sole`` (``heel``, ``toe``,
+    ``right``, ``left``, m), ``ankle_height`` m, ``corners`` (four (x, y), m), ``points``
+    (``name``, ``body``, ``offset`` m). Raises ModelError for a missing or refused file."""
+    ...
+
+def sim_defaults() -> Dict[str, Any]:
+    """The simulator's default configuration (a scenario's ``[sim]`` table with every key at
+    its default): ``dt`` s, ``substeps``, ``gravity`` m/s^2, ``ground`` (``friction``,
+    ``corner_radius`` m), ``sensors``, ``controller``, ..."""
+    ...

@@ -5,10 +5,12 @@
 //! - [`kinematics`]: forward kinematics, COM, momenta (eq. 8), gravity's moment;
 //! - [`reaction`]: ground reaction and ZMP from motion (eqs. 3–4), CoP (Section 3), ankle
 //!   torque (eqs. 5–6);
-//! - [`dynamics`]: inverse and forward dynamics on a fixed foot.
+//! - [`dynamics`]: inverse and forward dynamics on a fixed foot;
+//! - [`momentum_zmp`]: `K_Psi` and the ZMP from one forward kinematics per sample.
 
 mod dynamics;
 mod kinematics;
+mod momentum_zmp;
 mod reaction;
 
 use pyo3::prelude::*;
