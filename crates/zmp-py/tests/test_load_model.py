@@ -179,3 +179,12 @@ def test_the_mujoco_leg_is_built_from_the_model():
         assert floats(hinge.get("range")) == spec["limits"]
         assert float(hinge.get("damping")) == spec["damping"]
         assert float(hinge.get("frictionloss")) == spec["friction"]
+    actuators = root.findall("actuator/position")
+    assert [a.get("joint") for a in actuators] == [j["name"] for j in model["joints"]]
+    for a in actuators:
+        assert float(a.get("kp")) == bench.SERVO["kp"] and float(a.get("kv")) == bench.SERVO["kd"]
+    # The zmp run's knee servo is the one MuJoCo's actuators copy.
+    knee = bench.zmp_scenario(URDF, 1.0)["sim"]["joints"]["knee"]["servo"]
+    assert (knee["kp"], knee["kd"], knee["reference"]) == (
+        bench.SERVO["kp"], bench.SERVO["kd"], bench.KNEE
+    )
