@@ -71,7 +71,12 @@ impl Rows {
     #[inline]
     pub fn arr<const N: usize>(&self, i: usize) -> [f64; N] {
         let row = self.row(i);
-        core::array::from_fn(|j| row.get(j).copied().unwrap_or(0.0))
+        // One length check and a copy when the row has `N` numbers (every caller's case),
+        // not a check per element.
+        match <[f64; N]>::try_from(row) {
+            Ok(a) => a,
+            Err(_) => padded(row),
+        }
     }
 
     /// Sample `i`'s first number.
@@ -82,6 +87,10 @@ impl Rows {
 
     /// Raises `zmp.InputError` if a value is NaN or infinite.
     pub fn require_finite(self) -> PyResult<Self> {
+        // A branch-free pass first (it vectorises); the position only when one is not finite.
+        if self.data.iter().fold(true, |all, v| all & v.is_finite()) {
+            return Ok(self);
+        }
         if let Some(k) = self.data.iter().position(|v| !v.is_finite()) {
             let (sample, col) = (k / self.width.max(1), k % self.width.max(1));
             let at = match self.batch {
@@ -95,6 +104,12 @@ impl Rows {
         }
         Ok(self)
     }
+}
+
+/// `row` as an array of `N`, missing entries 0 (the rare case of [`Rows::arr`]).
+#[cold]
+fn padded<const N: usize>(row: &[f64]) -> [f64; N] {
+    core::array::from_fn(|j| row.get(j).copied().unwrap_or(0.0))
 }
 
 fn shape_text(shape: &[usize]) -> String {

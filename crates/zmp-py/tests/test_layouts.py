@@ -36,6 +36,7 @@ SPEC = {
     ("Leg", "gravity_moment"): ["q"],
     ("Leg", "ground_reaction"): ["q", "v", "v"],
     ("Leg", "zmp"): ["q", "v", "v"],
+    ("Leg", "momentum_and_zmp"): ["q", "v", "v"],
     ("Leg", "center_of_pressure"): ["f4"],
     ("Leg", "corner_forces_for"): ["pos", "s", "s"],
     ("Leg", "ankle_torque"): ["s", "s", "pos"],
@@ -163,6 +164,8 @@ def rowwise(leg, key, arrays):
     rows = [getattr(leg, method)(*(a[i] if a.ndim > 1 else float(a[i]) for a in arrays)) for i in range(t)]
     if isinstance(rows[0], dict):
         return {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    if isinstance(rows[0], tuple):  # several results per sample: a tuple of (T,) arrays
+        return tuple(np.array(col) for col in zip(*rows))
     return np.array(rows)
 
 
@@ -171,6 +174,10 @@ def assert_same(got, want, label):
         assert set(got) == set(want), label
         for k in want:
             np.testing.assert_array_equal(np.asarray(got[k], dtype=float), want[k], err_msg=f"{label}: {k}")
+    elif isinstance(want, tuple):
+        assert isinstance(got, tuple) and len(got) == len(want), label
+        for j, (g, w) in enumerate(zip(got, want)):
+            np.testing.assert_array_equal(g, w, err_msg=f"{label}: result {j}")
     else:
         np.testing.assert_array_equal(got, want, err_msg=label)
 
@@ -217,6 +224,8 @@ def test_chunked_batches_equal_small_batches(key):
         parts = [f(*(a[i : i + 1000] for a in arrays)) for i in range(0, t, 1000)]
         if isinstance(parts[0], dict):
             want = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+        elif isinstance(parts[0], tuple):
+            want = tuple(np.concatenate(col) for col in zip(*parts))
         else:
             want = np.concatenate(parts)
     assert_same(call(leg, key, arrays), want, f"{key[1]} chunked")

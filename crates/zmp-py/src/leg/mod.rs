@@ -124,6 +124,7 @@ impl From<&Link<f64>> for LinkDict {
 }
 
 /// A state for forward kinematics.
+#[inline]
 fn joints<const N: usize>(q: &Rows, qd: &Rows, qdd: &Rows, i: usize) -> JointState<f64, N> {
     JointState {
         q: q.arr(i),
