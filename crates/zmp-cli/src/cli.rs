@@ -28,9 +28,23 @@ pub enum Command {
         /// The most physics steps (ticks × substeps) a run may take.
         #[arg(long, default_value_t = zmp_sim::DEFAULT_MAX_STEPS)]
         max_steps: u64,
+        /// Print the verdict as one JSON object on stdout (`"ok": false` and the error too,
+        /// with the same exit code).
+        #[arg(long)]
+        json: bool,
     },
     /// List the built-in scenarios and models.
-    List,
+    List {
+        /// Print them as one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a shell completion script for zmp on stdout, e.g.
+    /// `zmp completions bash > ~/.local/share/bash-completion/completions/zmp`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
     /// Draw the plots of an MCAP log written by `zmp run` (a log cut short by a killed run
     /// too: what it holds is plotted, with a warning).
     Plot {

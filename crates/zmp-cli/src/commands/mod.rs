@@ -1,5 +1,6 @@
 //! One module per command; each returns `Ok` or the [`Failure`] that decides the exit code.
 
+mod completions;
 mod list;
 mod plot;
 mod recover;
@@ -21,11 +22,10 @@ pub fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Validate {
             scenario,
             max_steps,
-        } => validate::validate(&scenario, max_steps),
-        Command::List => {
-            list::list();
-            Ok(())
-        }
+            json,
+        } => validate::validate(&scenario, max_steps, json),
+        Command::List { json } => list::list(json),
+        Command::Completions { shell } => completions::completions(shell),
         Command::Plot { log, output, force } => plot::plot(&log, &output, force),
         Command::Recover {
             input,
