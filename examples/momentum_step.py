@@ -21,14 +21,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import zmp  # noqa: E402
+from zmp.types import FloatArray  # noqa: E402
 
 
-def simulate(gain: float, duration: float, dt: float = 0.001):
+def simulate(
+    gain: float, duration: float, dt: float = 0.001
+) -> tuple[zmp.Leg, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The closed loop for `duration` s at tick `dt` s with gain `gain` (1/s): the leg, the
+    times (s), K_ref and K (N m s), the ZMP command (m) and the ankle torque (N m)."""
     leg = zmp.Leg.desktop()
     ctl = zmp.MomentumController(leg, gain=gain, dt=dt)
     rig = zmp.FixedFootRig(leg, [0.0, 0.0])
     steps = int(round(duration / dt))
-    t = np.arange(steps) * dt
+    t = np.arange(steps, dtype=np.float64) * dt
     k_ref = np.where(t >= 0.2, 0.005, 0.0)
     k, zmp_cmd, torque = np.zeros(steps), np.zeros(steps), np.zeros(steps)
     for i in range(steps):
@@ -41,7 +46,7 @@ def simulate(gain: float, duration: float, dt: float = 0.001):
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
     parser.add_argument("--out", default="momentum_step.png")
     parser.add_argument("--gain", type=float, default=10.0, help="k, 1/s")
     parser.add_argument("--duration", type=float, default=1.0, help="s")

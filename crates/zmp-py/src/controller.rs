@@ -1,7 +1,8 @@
 //! `zmp.MomentumController` (paper eq. 14 with gain k) and its per-tick `zmp.StepResult`.
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
 use serde::Deserialize;
 use zmp_core::any::{AnyChain, AnyController};
 use zmp_core::{
@@ -32,6 +33,13 @@ fn tick<const N: usize>(
     })
 }
 
+/// `bits` as a `zmp.Status` (the `enum.IntFlag` of `python/zmp/_status.py`, whose members
+/// a test holds equal to zmp-core's `Status::NAMED`).
+fn status_flags(py: Python<'_>, bits: u32) -> PyResult<Bound<'_, PyAny>> {
+    static STATUS: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+    STATUS.import(py, "zmp._status", "Status")?.call1((bits,))
+}
+
 /// The names of the flags set in `bits`, in bit order.
 fn flag_names(bits: u32) -> Vec<&'static str> {
     Status::from_bits(bits).names().collect()
@@ -48,35 +56,48 @@ fn flag_names(bits: u32) -> Vec<&'static str> {
 /// - `tangential_force`: the estimated F_T, N; `gravity_moment`: g sum m_i x_i, N m.
 /// - `momentum_reference`: the K_ref the law followed (with the posture loop's term), N m s;
 ///   `disturbance`: the observer's estimate of the unmodelled moment, N m.
-/// - `status`: the status bits (`zmp.Status`); `flags`: their names; `law_applied`.
-#[pyclass(frozen, module = "zmp", get_all, eq)]
+/// - `status`: the status bits as a `zmp.Status` (an `enum.IntFlag`, so an `int`: it
+///   compares, masks and pickles as the bits); `flags`: their names; `law_applied`.
+#[pyclass(frozen, module = "zmp", eq)]
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepResult {
     /// Ankle torque to command on the shank, about +y, after saturation, N m (eq. 6).
+    #[pyo3(get)]
     ankle_torque: f64,
     /// Estimated K_Psi from the encoders, N m s (eq. 8; 0 if the encoders are invalid).
+    #[pyo3(get)]
     momentum: f64,
     /// Point P from the law (eq. 14) before the sole clamp, delta'_law, m.
+    #[pyo3(get)]
     delta_prime_law: f64,
     /// Point P after the sole clamp, delta', m (eq. 11).
+    #[pyo3(get)]
     delta_prime: f64,
     /// The ZMP on the ground the commanded torque produces, m (eqs. 5-6).
+    #[pyo3(get)]
     zmp_command: f64,
     /// Measured centre of pressure x, m (0 when unloaded or invalid; Section 3).
+    #[pyo3(get)]
     cop_x: f64,
     /// Measured centre of pressure y, m (0 when unloaded or invalid).
+    #[pyo3(get)]
     cop_y: f64,
     /// Measured total normal force F_N, N (0 when invalid).
+    #[pyo3(get)]
     normal_force: f64,
     /// Estimated tangential force F_T, N.
+    #[pyo3(get)]
     tangential_force: f64,
     /// Gravity moment g sum_i m_i x_i, N m (eq. 12).
+    #[pyo3(get)]
     gravity_moment: f64,
     /// The momentum reference the law followed (K_ref plus the posture term), N m s.
+    #[pyo3(get)]
     momentum_reference: f64,
     /// The disturbance observer's estimate of the unmodelled moment, N m.
+    #[pyo3(get)]
     disturbance: f64,
-    /// The status bits (`zmp.Status`).
+    /// The status bits (read from Python as a `zmp.Status`).
     status: u32,
 }
 
@@ -161,6 +182,12 @@ impl StepResult {
         })
     }
 
+    /// The status flags of the tick, a `zmp.Status` (an `int`: compare or mask it as the bits).
+    #[getter]
+    fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        status_flags(py, self.status)
+    }
+
     /// The names of the status flags set (e.g. `("clamped", "saturated")`); empty when OK.
     #[getter]
     fn flags(&self) -> Vec<&'static str> {
@@ -180,7 +207,7 @@ impl StepResult {
             for (k, v) in FIELDS.iter().zip(self.values()) {
                 d.set_item(*k, v)?;
             }
-            d.set_item("status", self.status)?;
+            d.set_item("status", status_flags(py, self.status)?)?;
             d.set_item("flags", self.flags())?;
             Ok(d)
         })

@@ -39,14 +39,13 @@ fn _panic_for_tests(py: Python<'_>, detached: bool) -> PyResult<()> {
     errors::guard(|| if detached { py.detach(boom) } else { boom() })
 }
 
-/// The status bits of a controller tick, `(name, bit)` in bit order, from zmp-core.
+/// The status bits of a controller tick, `(name, bit)` in bit order: zmp-core's
+/// `Status::NAMED`, which `zmp.Status` (`python/zmp/_status.py`) spells out for type checkers
+/// (`tests/test_typing.py` holds the two equal).
 fn status_flags(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     let list = PyList::empty(py);
-    for bit in 0..u32::BITS {
-        let flag = zmp_core::Status::from_bits(1 << bit);
-        if let Some(name) = flag.names().next() {
-            list.append((name, flag.bits()))?;
-        }
+    for (flag, name) in zmp_core::Status::NAMED {
+        list.append((name, flag.bits()))?;
     }
     Ok(list)
 }

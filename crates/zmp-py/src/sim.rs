@@ -12,7 +12,7 @@ use pyo3::types::{PyDict, PyList, PyString};
 use pythonize::pythonize;
 use zmp_scenario::runner::Every;
 use zmp_scenario::{Flow, Loaded, Observer, Options, Scenario, Tick, assets};
-use zmp_sim::signals::Column;
+use zmp_sim::signals::{Column, Kind as SignalKind};
 
 use crate::errors::{self, Kind};
 
@@ -37,6 +37,13 @@ fn load(source: &Bound<'_, PyAny>) -> PyResult<Loaded> {
         zmp_scenario::load(&text)
     };
     loaded.map_err(errors::scenario)
+}
+
+/// An integer column (the status bits, `u32` in zmp-sim's samples) as a uint32 array: every
+/// value [`Column::read`] gives for it is a `u32` widened exactly to `f64`.
+fn integers<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, numpy::PyArray1<u32>> {
+    let bits: Vec<u32> = values.iter().map(|v| *v as u32).collect();
+    bits.into_pyarray(py)
 }
 
 fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
@@ -118,7 +125,8 @@ impl Observer for Collect {
 ///
 /// Returns a dict: `samples` (column path → `(T,)` float array: the MCAP message path without
 /// its leading slash, e.g. `momentum.true`, `joints.knee.angle`, `corner_forces.raw[0]`; SI
-/// units: s, rad, rad/s, N, m, N m s, N m; `sim.status` holds the controller's bits),
+/// units: s, rad, rad/s, N, m, N m s, N m; `sim.status` holds the controller's bits as a
+/// uint32 array, `sim.fallen` is a bool array),
 /// `joint_names` (the URDF joints in chain order), `events` (list of dicts), `summary`
 /// (the figures `zmp run` prints, over every tick), `expectations` (verdicts), `fall_time`
 /// (s or None) and `metadata`. Everything in it pickles. Raises `zmp.ConfigError` for a bad
@@ -189,9 +197,18 @@ pub fn run_scenario<'py>(
         }
         // One array per column of zmp-sim's signal table, keyed by its column path (the MCAP
         // message path without the leading slash: `momentum.true`, `joints.knee.angle`).
+        // Each column in its signal table kind's dtype: float64, the status bits as uint32,
+        // `sim.fallen` as bool.
         let samples = PyDict::new(py);
         for (column, values) in collect.columns {
-            samples.set_item(column.path, values.into_pyarray(py))?;
+            match column.kind {
+                SignalKind::Float => samples.set_item(column.path, values.into_pyarray(py))?,
+                SignalKind::Integer => samples.set_item(column.path, integers(py, &values))?,
+                SignalKind::Boolean => {
+                    let flags: Vec<bool> = values.iter().map(|v| *v != 0.0).collect();
+                    samples.set_item(column.path, flags.into_pyarray(py))?;
+                }
+            }
         }
         let out = PyDict::new(py);
         out.set_item("samples", samples)?;

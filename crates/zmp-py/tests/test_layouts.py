@@ -48,21 +48,31 @@ SPEC = {
 # Methods with ArrayLike parameters that take one state only (checked with 1-D layouts).
 SINGLE = {
     ("MomentumController", "step"): ["q", "v", "f4", "v"],
-    ("FixedFootRig", "__init__"): ["q", "v", "v"],
+    ("FixedFootRig", "__new__"): ["q", "v", "v"],
     ("FixedFootRig", "advance"): ["v"],
 }
 
 
+#: The stub's (zmp.types') aliases of array arguments.
+ARRAY_TYPES = ("ArrayLike", "Scalars", "State", "Trajectory")
+
+
 def stub_methods():
-    """(class, method) -> number of ArrayLike parameters, from the stub."""
+    """(class, method) -> number of array parameters (annotated with one of ARRAY_TYPES), from
+    the stub; of an overloaded method, the most any of its overloads has."""
     tree = ast.parse(STUB.read_text())
     found = {}
     for cls in (n for n in tree.body if isinstance(n, ast.ClassDef)):
         for fn in (n for n in cls.body if isinstance(n, ast.FunctionDef)):
             args = fn.args.args + fn.args.kwonlyargs
-            arrays = [a for a in args if a.annotation is not None and "ArrayLike" in ast.unparse(a.annotation)]
+            arrays = [
+                a for a in args
+                if a.annotation is not None
+                and any(t in ast.unparse(a.annotation) for t in ARRAY_TYPES)
+            ]
             if arrays:
-                found[(cls.name, fn.name)] = len(arrays)
+                key = (cls.name, fn.name)
+                found[key] = max(found.get(key, 0), len(arrays))
     return found
 
 

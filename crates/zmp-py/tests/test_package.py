@@ -39,7 +39,7 @@ def _stub_names():
 def test_stubs_match_the_module():
     stubs = _stub_names()
     public = {n for n in dir(native) if not n.startswith("_")} | {"__version__"}
-    assert set(stubs) - {"ArrayLike", "FloatOrArray"} == public
+    assert set(stubs) == public
     for cls, members in stubs.items():
         if members is None:
             continue
@@ -47,7 +47,7 @@ def test_stubs_match_the_module():
         runtime = {m for m in dir(obj) if not m.startswith("_")}
         if isinstance(obj, type) and issubclass(obj, BaseException):
             continue
-        assert members - {"__init__"} == runtime, cls
+        assert members - {"__init__", "__new__"} == runtime, cls
 
 
 def test_everything_is_documented():
@@ -95,3 +95,26 @@ def test_missing_urdf_raises_model_error(tmp_path):
     bad.write_text("<robot name='x'><link name='a'/></robot")
     with pytest.raises(zmp.ModelError):
         zmp.Leg.from_urdf(bad)
+
+
+def test_wheel_metadata_and_licences():
+    """The installed distribution: PEP 639 licence metadata, the licence texts byte for byte
+    the repository's, the typing classifier, the readme, Python >= 3.10."""
+    from importlib import metadata
+
+    from conftest import ROOT
+
+    meta = metadata.metadata("zmp")
+    assert meta["License-Expression"] == "MIT OR Apache-2.0"
+    assert sorted(meta.get_all("License-File") or []) == ["LICENSE-APACHE", "LICENSE-MIT"]
+    classifiers = meta.get_all("Classifier") or []
+    assert "Typing :: Typed" in classifiers
+    assert not [c for c in classifiers if c.startswith("License ::")]  # PEP 639: the expression
+    assert meta["Requires-Python"] == ">=3.10"
+    assert "zmp.types" in (meta.get_payload() or "")  # the readme is the long description
+    files = {f.name: f for f in metadata.distribution("zmp").files or [] if "licenses" in str(f)}
+    for name in ("LICENSE-MIT", "LICENSE-APACHE"):
+        assert name in files, sorted(files)
+        assert files[name].locate().read_bytes() == (ROOT / name).read_bytes()
+    for module in ("_status.py", "types.py", "_dataframe.py", "py.typed", "_zmp.pyi"):
+        assert (PKG / module).exists(), module

@@ -44,7 +44,7 @@ fn check(scenario: &str, max_steps: u64) -> Result<Valid, Failure> {
 }
 
 /// Checks the scenario (a run of at most `max_steps` physics steps) and prints one line
-/// about it; with `json`, one JSON object: the [`Valid`] fields and `"ok": true`, or
+/// about it; with `json`, one JSON object: the `Valid` fields and `"ok": true`, or
 /// `"ok": false`, the `error` and the `exit_code` (the failure is returned all the same, so
 /// the exit code and the message on stderr are those without `--json`).
 pub fn validate(scenario: &str, max_steps: u64, json: bool) -> Result<(), Failure> {

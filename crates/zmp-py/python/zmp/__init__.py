@@ -21,17 +21,17 @@ z = -h. SI units throughout.
 - ``run_scenario``: a TOML scenario (dict, text, path or built-in name) in the rapier
   simulation exactly as ``zmp run`` runs it; every signal back as numpy arrays.
 - ``signals``: the signal table: the name, unit and description of every sample column.
-- ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
-  ``ModelError``, ``InputError`` (each also a ``ValueError``), ``SimulationError`` (also a
+- ``to_dataframe``: a result as a pandas ``DataFrame`` (pandas is optional).
+- ``types``: a ``TypedDict`` for every dict zmp takes or returns (``types.RunResult``, ...).
+- ``Status``: the controller's status flags (an ``enum.IntFlag``); ``ZmpError`` and its
+  subclasses ``ConfigError``, ``ModelError``, ``InputError`` (each also a ``ValueError``), ``SimulationError`` (also a
   ``RuntimeError``), ``FileError`` (also an ``OSError``) and ``InternalError`` (also a
   ``RuntimeError``: a bug in zmp, a Rust panic; no ``PanicException`` reaches Python).
 """
 
 from __future__ import annotations
 
-import enum as _enum
-
-from . import _zmp
+from . import types
 from ._zmp import (
     DETACH_THRESHOLD,
     ConfigError,
@@ -50,24 +50,8 @@ from ._zmp import (
     run_scenario,
     signals,
 )
-
-#: The status flags of a controller tick, as an ``enum.IntFlag`` built from zmp-core's bits:
-#: CLAMPED (the wanted ZMP left the sole less its margin), SATURATED (torque limit),
-#: UNLOADED (F_N below the minimum), INVALID_JOINT / INVALID_FORCE / INVALID_REFERENCE
-#: (a non-finite input), OVERFLOW (finite inputs too large to compute with), INVALID_TORQUE
-#: (a non-finite joint torque: the estimator predicted without its model; the law still
-#: applies). Any INVALID_* but INVALID_TORQUE, OVERFLOW or UNLOADED means the law was not
-#: applied and the torque is the safe zero. ``Status(result.status)`` decodes a ``StepResult``.
-Status = _enum.IntFlag(  # type: ignore[misc]
-    "Status", {name.upper(): bit for name, bit in _zmp.STATUS_FLAGS}, module=__name__
-)
-Status.__doc__ = """Status flags of a controller tick (paper Section 4 safe output), zmp-core's bits:
-CLAMPED (the wanted ZMP left the sole less its margin), SATURATED (ankle torque limit, N m),
-UNLOADED (F_N below the minimum, N), INVALID_JOINT / INVALID_FORCE / INVALID_REFERENCE (a
-non-finite input), OVERFLOW (finite inputs too large to compute with), INVALID_TORQUE (a
-non-finite joint torque: the estimator predicted without its model; the law still applies).
-Any INVALID_* but INVALID_TORQUE, OVERFLOW or UNLOADED: the law was not applied and the
-torque is the safe zero. ``Status(result.status)`` decodes a StepResult."""
+from ._dataframe import to_dataframe
+from ._status import Status
 
 __all__ = [
     "DETACH_THRESHOLD",
@@ -87,4 +71,6 @@ __all__ = [
     "builtin_scenarios",
     "run_scenario",
     "signals",
+    "to_dataframe",
+    "types",
 ]

@@ -1,19 +1,46 @@
 """Type stubs of the native module zmp._zmp (re-exported by zmp). SI units throughout;
-REP-103 axes (x forward, z up); angles, rates, torques and momenta about +y."""
+REP-103 axes (x forward, z up); angles, rates, torques and momenta about +y.
+
+The physics methods are overloaded on what they are given: one state as a float (one
+joint) or a list/tuple of floats gives a ``float``; a trajectory as a list of lists gives a
+float64 array; a numpy array may be either (its shape decides at run time), so it gives
+``float | NDArray[np.float64]`` (narrow with ``isinstance``, or use ``np.asarray``)."""
 
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
 
-ArrayLike = Union[float, Sequence[float], Sequence[Sequence[float]], npt.NDArray[np.float64]]
-FloatOrArray = Union[float, npt.NDArray[np.float64]]
+from ._status import Status
+from .types import (
+    ArrayLike,
+    ControllerConfig,
+    ControllerRun,
+    EstimatorConfig,
+    FaultConfig,
+    FloatOrArray,
+    Foot,
+    Kinematics,
+    LegParams,
+    Link,
+    ObserverConfig,
+    PostureConfig,
+    RigReading,
+    RunResult,
+    Scalars,
+    Signal,
+    State,
+    StepDict,
+    TangentialForce,
+    Trajectory,
+)
 
 __version__: str
 #: Batches of at least this many samples release the GIL while computing.
 DETACH_THRESHOLD: int
-#: ``(name, bit)`` of every controller status flag, from zmp-core.
+#: ``(name, bit)`` of every controller status flag, from zmp-core (``zmp.Status`` spells
+#: them out).
 STATUS_FLAGS: List[Tuple[str, int]]
 
 class ZmpError(Exception):
@@ -37,6 +64,7 @@ class FileError(ZmpError, OSError):
 class InternalError(ZmpError, RuntimeError):
     """A bug in zmp: Rust code panicked (the message says where). Please report it."""
 
+@final
 class Leg:
     """A planar leg: the foot (link 0) and 1 to 6 links on revolute joints about +y
     (joint 0 = ankle); origin at the ankle, sole at z = -h. ``Leg(foot, links, gravity)``
@@ -48,9 +76,9 @@ class Leg:
     they must hold real numbers (float or int: a bool, complex, object or text array is
     InputError). Long batches release the GIL and stop on Ctrl-C (KeyboardInterrupt)."""
 
-    def __init__(
-        self, foot: Dict[str, Any], links: List[Dict[str, Any]], gravity: Optional[float] = None
-    ) -> None: ...
+    def __new__(
+        cls, foot: Foot, links: Sequence[Link], gravity: Optional[float] = None
+    ) -> Leg: ...
     @staticmethod
     def desktop() -> Leg:
         """zmp-core's reference desktop leg (paper Fig. 8, models/leg.urdf), 2 joints."""
@@ -59,9 +87,9 @@ class Leg:
         """A leg from a URDF file, by the simulator's loader (models/leg.urdf conventions);
         a missing or unsupported file raises ModelError."""
     @staticmethod
-    def from_dict(d: Dict[str, Any]) -> Leg:
+    def from_dict(d: LegParams) -> Leg:
         """A leg from the dict of ``to_dict()``."""
-    def to_dict(self) -> Dict[str, Any]:
+    def to_dict(self) -> LegParams:
         """The parameters: ``gravity`` (m/s²), ``foot``, ``links`` (kg, m, kg m²)."""
     @property
     def n_joints(self) -> int:
@@ -83,7 +111,7 @@ class Leg:
         """(4, 2) corner sensor positions (x, y), m."""
     def forward_kinematics(
         self, q: ArrayLike, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None
-    ) -> Dict[str, npt.NDArray[np.float64]]:
+    ) -> Kinematics:
         """Forward kinematics, foot flat (inputs of eqs. 1-4, 8): joint, com (m), com_vel
         (m/s), com_acc (m/s²) as (..., n, 2); pitch (rad), pitch_rate (rad/s), pitch_acc
         (rad/s²) as (..., n)."""
@@ -91,20 +119,52 @@ class Leg:
         """Centre of mass (x, z) of foot and links, m: (2,) or (T, 2)."""
     def linear_momentum(self, q: ArrayLike, qd: ArrayLike) -> npt.NDArray[np.float64]:
         """sum m_i (xd_i, zd_i), kg m/s: (2,) or (T, 2)."""
+    @overload
+    def angular_momentum(self, q: State, qd: State, phi1: Optional[float] = None) -> float: ...
+    @overload
+    def angular_momentum(
+        self, q: Trajectory, qd: ArrayLike, phi1: Optional[float] = None
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def angular_momentum(
+        self, q: ArrayLike, qd: Trajectory, phi1: Optional[float] = None
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
     def angular_momentum(
         self, q: ArrayLike, qd: ArrayLike, phi1: Optional[float] = None
     ) -> FloatOrArray:
         """K_Psi about Psi = (0, -phi1) (eq. 8), N m s; phi1 (m) defaults to h."""
+    @overload
+    def angular_momentum_about(self, q: State, qd: State, point: Sequence[float]) -> float: ...
+    @overload
     def angular_momentum_about(
-        self, q: ArrayLike, qd: ArrayLike, point: ArrayLike
-    ) -> FloatOrArray:
+        self, q: Trajectory, qd: ArrayLike, point: ArrayLike
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def angular_momentum_about(
+        self, q: ArrayLike, qd: Trajectory, point: ArrayLike
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def angular_momentum_about(self, q: ArrayLike, qd: ArrayLike, point: ArrayLike) -> FloatOrArray:
         """Angular momentum about the point (x, z) (m), N m s (eq. 8 for any point)."""
+    @overload
+    def gravity_moment(self, q: State) -> float: ...
+    @overload
+    def gravity_moment(self, q: Trajectory) -> npt.NDArray[np.float64]: ...
+    @overload
     def gravity_moment(self, q: ArrayLike) -> FloatOrArray:
         """g sum m_i x_i (eqs. 8-14), N m."""
     def ground_reaction(
         self, q: ArrayLike, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None
     ) -> npt.NDArray[np.float64]:
         """(F_T, F_N) from motion (eqs. 3-4), N: (2,) or (T, 2)."""
+    @overload
+    def zmp(self, q: State, qd: Optional[State] = None, qdd: Optional[State] = None) -> float: ...
+    @overload
+    def zmp(
+        self, q: Trajectory, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
     def zmp(
         self, q: ArrayLike, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None
     ) -> FloatOrArray:
@@ -115,24 +175,59 @@ class Leg:
         """(x, y, F_N) (m, m, N) from four corner forces (N) (Section 3); x, y NaN when
         unloaded. (3,) or (T, 3)."""
     def corner_forces_for(
-        self, normal: ArrayLike, x: ArrayLike, y: ArrayLike
+        self, normal: Scalars, x: Scalars, y: Scalars
     ) -> npt.NDArray[np.float64]:
         """Corner forces (N) for a normal force (N, >= 0) at (x, y) (m): (4,) or (T, 4)."""
+    @overload
+    def ankle_torque(self, zmp: float, tangential: float, normal: float) -> float: ...
+    @overload
     def ankle_torque(
-        self, zmp: ArrayLike, tangential: ArrayLike, normal: ArrayLike
-    ) -> FloatOrArray:
+        self, zmp: Sequence[float], tangential: Scalars, normal: Scalars
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def ankle_torque(
+        self, zmp: Scalars, tangential: Sequence[float], normal: Scalars
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def ankle_torque(
+        self, zmp: Scalars, tangential: Scalars, normal: Sequence[float]
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def ankle_torque(self, zmp: Scalars, tangential: Scalars, normal: Scalars) -> FloatOrArray:
         """tau = m_0 g x_0 - h F_T - F_N p (eqs. 5-6), N m, for a ZMP p (m)."""
+    @overload
+    def ankle_torque_for_point_p(self, delta_prime: float, tangential: float, normal: float, phi1: Optional[float] = None) -> float: ...
+    @overload
     def ankle_torque_for_point_p(
-        self,
-        delta_prime: ArrayLike,
-        tangential: ArrayLike,
-        normal: ArrayLike,
-        phi1: Optional[float] = None,
-    ) -> FloatOrArray:
+        self, delta_prime: Sequence[float], tangential: Scalars, normal: Scalars, phi1: Optional[float] = None
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def ankle_torque_for_point_p(
+        self, delta_prime: Scalars, tangential: Sequence[float], normal: Scalars, phi1: Optional[float] = None
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def ankle_torque_for_point_p(
+        self, delta_prime: Scalars, tangential: Scalars, normal: Sequence[float], phi1: Optional[float] = None
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def ankle_torque_for_point_p(self, delta_prime: Scalars, tangential: Scalars, normal: Scalars, phi1: Optional[float] = None) -> FloatOrArray:
         """tau = m_0 g x_0 - phi1 F_T - F_N delta' (eq. 6 with phi1 for h), N m."""
+    @overload
+    def zmp_for_ankle_torque(self, tau: float, tangential: float, normal: float) -> float: ...
+    @overload
     def zmp_for_ankle_torque(
-        self, tau: ArrayLike, tangential: ArrayLike, normal: ArrayLike
-    ) -> FloatOrArray:
+        self, tau: Sequence[float], tangential: Scalars, normal: Scalars
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def zmp_for_ankle_torque(
+        self, tau: Scalars, tangential: Sequence[float], normal: Scalars
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def zmp_for_ankle_torque(
+        self, tau: Scalars, tangential: Scalars, normal: Sequence[float]
+    ) -> npt.NDArray[np.float64]: ...
+    @overload
+    def zmp_for_ankle_torque(self, tau: Scalars, tangential: Scalars, normal: Scalars) -> FloatOrArray:
         """The ZMP (m) an ankle torque (N m) produces (eq. 5); normal must be > 0."""
     def inverse_dynamics(
         self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
@@ -143,10 +238,28 @@ class Leg:
     ) -> npt.NDArray[np.float64]:
         """Joint accelerations (rad/s²) on a fixed foot: (n,) or (T, n)."""
 
+@final
 class StepResult:
     """One controller tick (eq. 14): torque (N m), K estimate (N m s), point P and ZMP
     command (m), CoP (m), F_N and F_T (N), gravity moment (N m), status bits and names."""
 
+    def __new__(
+        cls,
+        ankle_torque: float,
+        momentum: float,
+        delta_prime_law: float,
+        delta_prime: float,
+        zmp_command: float,
+        cop_x: float,
+        cop_y: float,
+        normal_force: float,
+        tangential_force: float,
+        gravity_moment: float,
+        momentum_reference: float,
+        disturbance: float,
+        status: int,
+    ) -> StepResult:
+        """The result of these values (what unpickling calls); ``status`` an int of 32 bits."""
     ankle_torque: float
     momentum: float
     delta_prime_law: float
@@ -159,24 +272,27 @@ class StepResult:
     gravity_moment: float
     momentum_reference: float
     disturbance: float
-    status: int
+    @property
+    def status(self) -> Status:
+        """The status flags (an ``enum.IntFlag``, so an ``int`` of zmp-core's bits)."""
     @property
     def flags(self) -> List[str]:
         """Names of the status flags set."""
     @property
     def law_applied(self) -> bool:
         """True if the law was applied (foot loaded, inputs valid)."""
-    def to_dict(self) -> Dict[str, Any]:
+    def to_dict(self) -> StepDict:
         """Every field as a dict, plus ``flags``."""
 
+@final
 class MomentumController:
     """The momentum controller (Section 4, eq. 14 with gain k; eq. 15 closed loop).
     Keywords left out take zmp-core's defaults for the leg; ``calibration_gain`` (N per raw
     unit) must be finite and > 0. Usable from several threads: each call runs whole, one at
     a time."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         leg: Leg,
         *,
         gain: Optional[float] = ...,
@@ -185,22 +301,23 @@ class MomentumController:
         torque_limit: Optional[float] = ...,
         min_normal_force: Optional[float] = ...,
         dt: Optional[float] = ...,
-        tangential_force: Optional[str] = ...,
+        tangential_force: Optional[TangentialForce] = ...,
         ft_cutoff: Optional[float] = ...,
         calibration_gain: Optional[Sequence[float]] = ...,
         calibration_offset: Optional[Sequence[float]] = ...,
-        posture: Optional[Dict[str, float]] = ...,
-        estimator: Optional[Dict[str, float]] = ...,
-        observer: Optional[Dict[str, float]] = ...,
-        fault_detection: Union[bool, Dict[str, float], None] = ...,
-    ) -> None: ...
+        posture: Optional[PostureConfig] = ...,
+        estimator: Optional[EstimatorConfig] = ...,
+        observer: Optional[ObserverConfig] = ...,
+        fault_detection: Union[bool, FaultConfig, None] = ...,
+    ) -> MomentumController: ...
     @staticmethod
-    def from_config(leg: Leg, config: Dict[str, Any]) -> MomentumController:
-        """A controller from the dict of ``config``."""
+    def from_config(leg: Leg, config: Mapping[str, Any]) -> MomentumController:
+        """A controller from the dict of ``config`` (any subset of the constructor's
+        keywords)."""
     @property
     def leg(self) -> Leg: ...
     @property
-    def config(self) -> Dict[str, Any]:
+    def config(self) -> ControllerConfig:
         """The configuration in force (SI units)."""
     def reset(self) -> None:
         """Forget every filter's state (F_T, estimator, observer)."""
@@ -221,47 +338,50 @@ class MomentumController:
         corner_forces: ArrayLike,
         k_ref: Optional[ArrayLike] = None,
         torques: Optional[ArrayLike] = None,
-    ) -> Dict[str, npt.NDArray[Any]]:
+    ) -> ControllerRun:
         """Tick over (T, n), (T, n), (T, 4) arrays, K_ref (float or (T,)) and the torques of
         the hold before each tick ((n,) or (T, n)); (T,) results."""
 
+@final
 class FixedFootRig:
     """The leg on a fixed, flat foot under held joint torques (RK4), ideal sensors."""
 
     q: npt.NDArray[np.float64]
     qd: npt.NDArray[np.float64]
-    def __init__(
-        self,
+    def __new__(
+        cls,
         leg: Leg,
         q: ArrayLike,
         qd: Optional[ArrayLike] = None,
         tau: Optional[ArrayLike] = None,
-    ) -> None: ...
+    ) -> FixedFootRig: ...
     @property
     def leg(self) -> Leg: ...
     @property
     def tau(self) -> npt.NDArray[np.float64]:
         """Joint torques applied now, N m."""
-    def read(self) -> Dict[str, Any]:
+    def read(self) -> RigReading:
         """Ideal sensor readings: q, qd, qdd, tangential, normal (N), zmp (m), corner_forces."""
-    def advance(self, tau: ArrayLike, dt: float, substeps: int = 1) -> None:
+    def advance(self, tau: ArrayLike, dt: float, substeps: Optional[int] = None) -> None:
         """Apply tau (N m) for dt (s) in ``substeps`` RK4 steps (an integer, 1 to 100000;
-        else InputError)."""
+        else InputError; default 1)."""
 
 
 def run_scenario(
-    scenario: Union[Dict[str, Any], str, "os.PathLike[str]"],
+    scenario: Union[Mapping[str, Any], str, "os.PathLike[str]"],
     seed: Optional[int] = None,
     mcap: Optional[Union[str, "os.PathLike[str]"]] = None,
     *,
-    columns: Optional[List[str]] = None,
+    columns: Optional[Sequence[str]] = None,
     every: Optional[int] = None,
     max_steps: Optional[int] = None,
-) -> Dict[str, Any]:
+) -> RunResult:
     """Run a scenario (a dict with the TOML structure, a TOML text, a path, or a built-in name)
     in the rapier simulation exactly as ``zmp run`` does (paper Sections 3-4), the interpreter
-    released. Returns ``{"samples": {column: (T,) array}, "events": [...], "summary": {...},
-    "expectations": [...], "fall_time": float | None, "metadata": {...}}``; SI units. ``mcap``
+    released. Returns a ``zmp.types.RunResult``: ``{"samples": {column: (T,) array},
+    "joint_names": [...], "events": [...], "summary": {...}, "expectations": [...],
+    "fall_time": float | None, "metadata": {...}}``; SI units; the samples are float64 but
+    ``sim.status`` (uint32) and ``sim.fallen`` (bool). ``mcap``
     writes the log ``zmp run -o`` writes. ``columns`` selects the sample columns returned,
     ``every`` keeps every n-th tick (memory: 8 bytes per column per kept tick), ``max_steps``
     bounds ticks x substeps. Raises ConfigError for a bad scenario or keyword (a dict's error
@@ -274,7 +394,7 @@ def builtin_scenarios() -> List[Tuple[str, str]]:
     """The built-in scenarios as (name, description) pairs, as ``zmp list`` prints them."""
     ...
 
-def signals(joint_names: Sequence[str]) -> List[Dict[str, str]]:
+def signals(joint_names: Sequence[str]) -> List[Signal]:
     """The logged signals of a model with these joint names (URDF names in chain order, e.g.
     ``run["joint_names"]``), one dict per column: ``path`` (the key in ``samples``, the MCAP
     message path without its leading slash: ``momentum.true``, ``joints.knee.angle``,
