@@ -260,18 +260,30 @@ class StepResult:
         status: int,
     ) -> StepResult:
         """The result of these values (what unpickling calls); ``status`` an int of 32 bits."""
-    ankle_torque: float
-    momentum: float
-    delta_prime_law: float
-    delta_prime: float
-    zmp_command: float
-    cop_x: float
-    cop_y: float
-    normal_force: float
-    tangential_force: float
-    gravity_moment: float
-    momentum_reference: float
-    disturbance: float
+    @property
+    def ankle_torque(self) -> float: ...
+    @property
+    def momentum(self) -> float: ...
+    @property
+    def delta_prime_law(self) -> float: ...
+    @property
+    def delta_prime(self) -> float: ...
+    @property
+    def zmp_command(self) -> float: ...
+    @property
+    def cop_x(self) -> float: ...
+    @property
+    def cop_y(self) -> float: ...
+    @property
+    def normal_force(self) -> float: ...
+    @property
+    def tangential_force(self) -> float: ...
+    @property
+    def gravity_moment(self) -> float: ...
+    @property
+    def momentum_reference(self) -> float: ...
+    @property
+    def disturbance(self) -> float: ...
     @property
     def status(self) -> Status:
         """The status flags (an ``enum.IntFlag``, so an ``int`` of zmp-core's bits)."""

@@ -20,3 +20,6 @@ zmp.MomentumController(leg, posture={"x_ref": "front"})  # E: arg-type
 zmp.Leg({"mass": 1.0}, [])  # E: typeddict-item
 config = zmp.MomentumController(leg).config["gian"]  # E: typeddict-item
 seed: int = run["metadata"]["seed"]  # E: assignment
+result = zmp.MomentumController(leg).step([0, 0], [0, 0], [1, 1, 1, 1])
+result.ankle_torque = 1.0  # E: misc
+result.status = zmp.Status.OK  # E: misc
