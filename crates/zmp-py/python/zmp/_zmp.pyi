@@ -169,6 +169,23 @@ class Leg:
         self, q: ArrayLike, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None
     ) -> FloatOrArray:
         """ZMP from motion (eqs. 3-4), m; NaN where F_N <= 0."""
+    @overload
+    def momentum_and_zmp(
+        self,
+        q: State,
+        qd: State,
+        qdd: Optional[State] = None,
+        phi1: Optional[float] = None,
+    ) -> Tuple[float, float]: ...
+    @overload
+    def momentum_and_zmp(
+        self,
+        q: Trajectory,
+        qd: ArrayLike,
+        qdd: Optional[ArrayLike] = None,
+        phi1: Optional[float] = None,
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    @overload
     def momentum_and_zmp(
         self,
         q: ArrayLike,
@@ -422,7 +439,7 @@ def signals(joint_names: Sequence[str]) -> List[Signal]:
     ``corner_forces.raw[0]``), ``topic``, ``field``, ``unit``, ``description`` and ``kind``
     (``float``, ``integer`` or ``boolean``)."""
 
-def load_model(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
+def load_model(path: Union[str, "os.PathLike[str]"]) -> dict[str, Any]:
     """The simulator's model of a URDF file or ``"builtin:leg"`` as zmp-sim loads it: ``name``,
     ``bodies`` (foot first: ``name``, ``mass`` kg, ``com`` (x, y, z) m, ``inertia`` 3x3 kg m^2
     about the COM), ``joints`` (ankle first: ``name``, ``origin`` m, ``limits`` rad or None,
@@ -431,7 +448,7 @@ def load_model(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
     (``name``, ``body``, ``offset`` m). Raises ModelError for a missing or refused file."""
     ...
 
-def sim_defaults() -> Dict[str, Any]:
+def sim_defaults() -> dict[str, Any]:
     """The simulator's default configuration (a scenario's ``[sim]`` table with every key at
     its default): ``dt`` s, ``substeps``, ``gravity`` m/s^2, ``ground`` (``friction``,
     ``corner_radius`` m), ``sensors``, ``controller``, ..."""
