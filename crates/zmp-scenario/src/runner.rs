@@ -200,7 +200,13 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
     let mut sim = loaded.simulation(&model, options.max_steps)?;
     let metadata = metadata(&loaded, &model);
     let mut log = match options.mcap {
-        Some(path) => Some(Log::create(path, &model, &loaded.text, metadata.clone())?),
+        Some(path) => Some(Log::create(
+            path,
+            &model,
+            sim.config(),
+            &loaded.text,
+            metadata.clone(),
+        )?),
         None => None,
     };
     let c = sim.config().clone();
@@ -217,12 +223,7 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
         done += 1;
         summary.push(sample);
         if let Some(log) = log.as_mut() {
-            result = log.sample(sample);
-            for e in &sim.events()[written_events..] {
-                if result.is_ok() {
-                    result = log.event(e);
-                }
-            }
+            result = log.sample(sample, &sim.events()[written_events..]);
         }
         written_events = sim.events().len();
         if result.is_err() {

@@ -17,45 +17,20 @@ use std::{collections::BTreeMap, fs::File, path::Path};
 
 use serde_json::{Map, Value, json};
 use zmp_core::Status;
-use zmp_sim::{Event, Sample, signals};
+use zmp_sim::{Event, Sample, SimConfig, signals};
 
 mod chunk;
+pub mod foxglove;
+mod markers;
 pub mod read;
 mod series;
+pub use markers::{Markers, PERIOD as MARKER_PERIOD, REACTION_SCALE, SOLE_TOPIC, TAP_SCALE};
 pub use series::Series;
 
 use crate::error::{Error, Result};
 use zmp_sim::ResolvedModel;
 
 const STATUS_TOPIC: &str = "/controller_status";
-const EVENT_TOPIC: &str = "/events";
-const TF_TOPIC: &str = "/tf";
-
-/// Foxglove's `foxglove.FrameTransforms` JSON schema (the fields the 3D panel reads).
-const FRAME_TRANSFORMS_SCHEMA: &str = r#"{
-  "title": "foxglove.FrameTransforms",
-  "description": "An array of FrameTransform messages",
-  "type": "object",
-  "properties": {
-    "transforms": {
-      "type": "array",
-      "items": {
-        "title": "foxglove.FrameTransform",
-        "type": "object",
-        "properties": {
-          "timestamp": {"type": "object", "title": "time",
-            "properties": {"sec": {"type": "integer", "minimum": 0}, "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999}}},
-          "parent_frame_id": {"type": "string"},
-          "child_frame_id": {"type": "string"},
-          "translation": {"type": "object", "title": "foxglove.Vector3",
-            "properties": {"x": {"type": "number"}, "y": {"type": "number"}, "z": {"type": "number"}}},
-          "rotation": {"type": "object", "title": "foxglove.Quaternion",
-            "properties": {"x": {"type": "number"}, "y": {"type": "number"}, "z": {"type": "number"}, "w": {"type": "number"}}}
-        }
-      }
-    }
-  }
-}"#;
 
 fn flag_schema(topic: &str, fields: &[&str]) -> String {
     let props: Map<String, Value> = fields
@@ -104,8 +79,19 @@ pub struct Log {
     /// The model's joint names, in chain order.
     joint_names: Vec<String>,
     status: u16,
+    /// The channels of [`foxglove::CHANNELS`], in its order.
     events: u16,
     tf: u16,
+    joint_states: u16,
+    markers: u16,
+    /// `/sole`, written with each scene.
+    sole: u16,
+    /// The scene of `/markers` and its cadence.
+    scene: Markers,
+    /// Ticks written.
+    ticks: u64,
+    /// `/tf` and `/joint_states` are written every this many ticks (the views' rate).
+    view_every: u64,
     sequence: u32,
     /// The first write's I/O failure (kind and text), which [`Self::finish`] reports again:
     /// after it the mcap writer only says "attempted another write after a write method
@@ -118,15 +104,22 @@ pub struct Log {
     foot: String,
 }
 
+/// The rate of the channels only drawn (`/tf`, `/joint_states`), Hz; the analysis channels
+/// (the signal table's, `/controller_status`) keep every tick.
+pub const VIEW_RATE: f64 = 100.0;
+
 impl Log {
-    /// Creates the file and writes schemas, channels, attachments and metadata.
+    /// Creates the file and writes schemas, channels, attachments, metadata and the robot
+    /// description (`/robot_description` at t = 0) of a run of `config` on `resolved`.
     pub fn create(
         path: &Path,
         resolved: &ResolvedModel,
+        config: &SimConfig,
         scenario_text: &str,
         metadata: BTreeMap<String, String>,
     ) -> Result<Self> {
         let model = &resolved.model;
+        let scene = Markers::new(model, config)?;
         let err = |e: mcap::McapError| mcap_error(path, e);
         let file = File::create(path).map_err(|e| Error::io(path, e))?;
         let mut w = mcap::Writer::with_options(file, write_options()).map_err(err)?;
@@ -160,24 +153,29 @@ impl Log {
         let status = w
             .add_channel(schema, STATUS_TOPIC, "json", &none)
             .map_err(err)?;
-        let event_schema = json!({"title": "event", "type": "object",
-            "properties": {"time": {"type": "number"}, "kind": {"type": "string"}}})
-        .to_string();
-        let schema = w
-            .add_schema("event", "jsonschema", event_schema.as_bytes())
-            .map_err(err)?;
-        let events = w
-            .add_channel(schema, EVENT_TOPIC, "json", &none)
-            .map_err(err)?;
+        let mut known = [0; foxglove::CHANNELS.len()];
+        for (id, (topic, name, text)) in known.iter_mut().zip(foxglove::CHANNELS) {
+            let schema = w
+                .add_schema(name, "jsonschema", text.as_bytes())
+                .map_err(err)?;
+            *id = w.add_channel(schema, topic, "json", &none).map_err(err)?;
+        }
+        let [tf, joint_states, events, markers] = known;
         let schema = w
             .add_schema(
-                "foxglove.FrameTransforms",
+                foxglove::ROBOT_DESCRIPTION_SCHEMA,
                 "jsonschema",
-                FRAME_TRANSFORMS_SCHEMA.as_bytes(),
+                foxglove::robot_description_schema().as_bytes(),
             )
             .map_err(err)?;
-        let tf = w
-            .add_channel(schema, TF_TOPIC, "json", &none)
+        let description = w
+            .add_channel(schema, foxglove::ROBOT_DESCRIPTION_TOPIC, "json", &none)
+            .map_err(err)?;
+        let schema = w
+            .add_schema("sole", "jsonschema", markers::sole_schema().as_bytes())
+            .map_err(err)?;
+        let sole = w
+            .add_channel(schema, markers::SOLE_TOPIC, "json", &none)
             .map_err(err)?;
 
         for (name, media, data) in [
@@ -221,19 +219,27 @@ impl Log {
             .bodies
             .first()
             .map_or("foot".into(), |b| b.name.clone());
-        Ok(Self {
+        let mut log = Self {
             writer: w,
             channels,
             joint_names,
             status,
             events,
             tf,
+            joint_states,
+            markers,
+            sole,
+            scene,
+            ticks: 0,
+            view_every: (1.0 / (VIEW_RATE * config.dt)).round().max(1.0) as u64,
             sequence: 0,
             failed: None,
             path: path.to_path_buf(),
             frames,
             foot,
-        })
+        };
+        log.write(description, 0.0, &json!({ "data": resolved.urdf }))?;
+        Ok(log)
     }
 
     fn err(&self, e: mcap::McapError) -> Error {
@@ -263,8 +269,13 @@ impl Log {
         }
     }
 
-    /// Writes one tick: every numeric channel, the status and the frame transforms.
-    pub fn sample(&mut self, s: &Sample) -> Result<()> {
+    /// Writes one tick: its `events` (those new in the tick, at their own times, which are
+    /// the tick's start), then every numeric channel and the status, and at their rates the
+    /// frame transforms, joint states and the scene.
+    pub fn sample(&mut self, s: &Sample, events: &[Event]) -> Result<()> {
+        for e in events {
+            self.write(self.events, e.time, &foxglove::log(e))?;
+        }
         for (topic, channel) in self.channels.clone() {
             let msg = signals::message(topic, &self.joint_names, s).map_err(|e| Error::Log {
                 path: self.path.clone(),
@@ -279,39 +290,19 @@ impl Log {
             .collect();
         msg.insert("bits".into(), json!(s.status));
         self.write(self.status, s.time, &Value::Object(msg))?;
-        let tf = self.transforms(s);
-        self.write(self.tf, s.time, &tf)
-    }
-
-    /// Writes an event.
-    pub fn event(&mut self, e: &Event) -> Result<()> {
-        let mut v = serde_json::to_value(e).unwrap_or(Value::Null);
-        if let Value::Object(m) = &mut v {
-            m.insert("time".into(), json!(e.time));
+        if self.ticks % self.view_every == 0 {
+            let tf = foxglove::frame_transforms(&self.foot, &self.frames, s);
+            self.write(self.tf, s.time, &tf)?;
+            let joints = foxglove::joint_states(&self.joint_names, s);
+            self.write(self.joint_states, s.time, &joints)?;
         }
-        self.write(self.events, e.time, &v)
-    }
-
-    fn transforms(&self, s: &Sample) -> Value {
-        let stamp =
-            json!({"sec": (s.time.max(0.0)) as u64, "nsec": (nanos(s.time) % 1_000_000_000)});
-        let pitch =
-            |a: f64| json!({"x": 0.0, "y": (a / 2.0).sin(), "z": 0.0, "w": (a / 2.0).cos()});
-        let mut list = vec![json!({
-            "timestamp": stamp, "parent_frame_id": "world", "child_frame_id": self.foot,
-            "translation": {"x": s.foot_x, "y": 0.0, "z": s.foot_z}, "rotation": pitch(s.foot_pitch),
-        })];
-        for ((parent, child, origin), angle) in self
-            .frames
-            .iter()
-            .zip(s.joints().iter().map(|j| j.angle_true))
-        {
-            list.push(json!({
-                "timestamp": stamp, "parent_frame_id": parent, "child_frame_id": child,
-                "translation": {"x": origin[0], "y": origin[1], "z": origin[2]}, "rotation": pitch(angle),
-            }));
+        self.ticks += 1;
+        if let Some(scene) = self.scene.tick(s, events) {
+            self.write(self.markers, s.time, &scene)?;
+            let edges = self.scene.edges();
+            self.write(self.sole, s.time, &edges)?;
         }
-        json!({ "transforms": list })
+        Ok(())
     }
 
     /// Finishes the file (summary, indexes).

@@ -7,7 +7,7 @@ use mcap::records::Record;
 use serde_json::Value;
 use zmp_sim::{Event, Sample, signals};
 
-use super::EVENT_TOPIC;
+use super::foxglove::{self, EVENT_TOPIC};
 use crate::error::{Error, Result};
 
 /// Time series read back from a log (or taken from samples in memory), by the signal
@@ -125,11 +125,18 @@ impl Series {
                     };
                     let t = header.log_time as f64 * 1e-9;
                     if topic == EVENT_TOPIC {
-                        let kind = value
-                            .get("kind")
-                            .and_then(Value::as_str)
-                            .unwrap_or_default();
-                        events.push((t, kind.to_owned()));
+                        // `foxglove.Log` (name = the kind); before it, the event object.
+                        let kind = foxglove::read_log(&value).map_or_else(
+                            || {
+                                value
+                                    .get("kind")
+                                    .and_then(Value::as_str)
+                                    .unwrap_or_default()
+                                    .to_owned()
+                            },
+                            |(kind, _)| kind,
+                        );
+                        events.push((t, kind));
                     } else if topics.contains(&topic) {
                         if Some(&topic) == topics.first() {
                             time.push(t);
