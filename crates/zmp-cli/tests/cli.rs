@@ -222,14 +222,22 @@ fn run_writes_a_log_that_matches_the_simulation() {
             assert_eq!(schema.name, "foxglove.FrameTransforms");
         }
     }
-    // One channel per topic of the signal table, and the three outside it.
+    // One channel per topic of the signal table and the status, every tick; the channels
+    // only drawn (`/tf`, `/joint_states`) at 100 Hz (every 10th tick of 1 ms).
     for topic in zmp_sim::signals::topics()
         .into_iter()
-        .chain(["/controller_status", "/tf"])
+        .chain(["/controller_status"])
     {
         assert_eq!(
             counts.get(topic).copied(),
             Some(ticks as u64),
+            "{topic}: {counts:?}"
+        );
+    }
+    for topic in ["/tf", "/joint_states"] {
+        assert_eq!(
+            counts.get(topic).copied(),
+            Some(ticks.div_ceil(10) as u64),
             "{topic}: {counts:?}"
         );
     }

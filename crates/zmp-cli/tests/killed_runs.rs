@@ -34,9 +34,9 @@ fn sigkill_leaves_every_closed_chunk_readable() {
         error.is_some(),
         "the killed log has no end: the reader says so"
     );
-    // 12 messages a tick: several chunks' worth of ticks.
+    // 11 messages a tick (and 4 more every 10th): several chunks' worth of ticks.
     assert!(
-        read > 12 * 500,
+        read > 11 * 500,
         "the standard reader got {read} messages ({error:?})"
     );
 

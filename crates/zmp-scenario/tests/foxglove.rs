@@ -442,27 +442,30 @@ fn resolves(messages: &Messages, path: &str) -> Result<(), String> {
         .ok_or_else(|| format!("`{path}`: not a number: {v}"))
 }
 
+/// Every string of `v` (keys too) that starts with `/`: the topics and message paths a
+/// layout names.
+fn walk(v: &Value, out: &mut Vec<String>) {
+    match v {
+        Value::String(s) if s.starts_with('/') => out.push(s.clone()),
+        Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
+        Value::Object(m) => {
+            for (k, x) in m {
+                if k.starts_with('/') {
+                    out.push(k.clone());
+                }
+                walk(x, out);
+            }
+        }
+        _ => {}
+    }
+}
+
 /// Every topic the layout names (keys and values starting with `/`) is a topic of the log,
 /// and with `fields`, every plotted path resolves to a number in its messages.
 fn the_layout_names_only_what_the_log_has(messages: &Messages, fields: bool) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../foxglove/zmp-layout.json");
     let layout: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let mut named = Vec::new();
-    fn walk(v: &Value, out: &mut Vec<String>) {
-        match v {
-            Value::String(s) if s.starts_with('/') => out.push(s.clone()),
-            Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
-            Value::Object(m) => {
-                for (k, x) in m {
-                    if k.starts_with('/') {
-                        out.push(k.clone());
-                    }
-                    walk(x, out);
-                }
-            }
-            _ => {}
-        }
-    }
     walk(&layout, &mut named);
     let plotted: Vec<&str> = layout["configById"]
         .as_object()

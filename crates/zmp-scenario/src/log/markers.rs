@@ -35,7 +35,7 @@ const YELLOW: [f64; 4] = [1.0, 0.9, 0.2, 1.0];
 const RED: [f64; 4] = [1.0, 0.15, 0.15, 1.0];
 
 /// Diameter of the CoP, ZMP and COM spheres, m.
-const SPHERE: f64 = 0.008;
+const SPHERE: f64 = 0.01;
 
 /// The topic of [`Markers::edges`].
 pub const SOLE_TOPIC: &str = "/sole";

@@ -1,9 +1,11 @@
 //! The MCAP log: JSON messages with JSON schemas on one channel per topic of zmp-sim's signal
 //! table ([`zmp_sim::signals`]: the channels, schemas and messages all derive from it; this
 //! module lists no field), `log_time` = simulation time, the controller status as named
-//! flags, events, `foxglove.FrameTransforms` for the 3D panel, the URDF and scenario
-//! attached, a metadata record. Written tick by tick, so a run that ends early still leaves a
-//! finished, indexed file.
+//! flags, the channels Foxglove knows by their official schemas ([`foxglove`]: `/tf`,
+//! `/joint_states` at [`VIEW_RATE`], `/events` as `foxglove.Log`, `/robot_description`, and
+//! the scene on the sole, `/markers`, with the sole's edges on `/sole`, see [`Markers`]), the
+//! URDF and scenario attached, a metadata record. Written tick by tick, so a run that ends
+//! early still leaves a finished, indexed file.
 //!
 //! **A killed run.** Messages go into zstd-compressed chunks of at most [`CHUNK_SIZE`]
 //! uncompressed bytes, each built in memory and written to the file in one piece when it
