@@ -2,7 +2,7 @@
 //! foxglove-sdk's `schemas/jsonschema`, see `schemas/foxglove/README.md`) and the messages of
 //! the channels that use them: `foxglove.FrameTransforms` (`/tf`), `foxglove.JointStates`
 //! (`/joint_states`), `foxglove.Log` (`/events`) and the primitives of `foxglove.SceneUpdate`
-//! (`/markers`, built in [`super::markers`]).
+//! (`/markers`, built by [`super::Markers`]).
 //!
 //! Units: lengths in m, angles in rad, times as `{sec, nsec}` of simulation time.
 
