@@ -287,12 +287,13 @@ fn run_writes_a_log_that_matches_the_simulation() {
         "world -> foot -> shank -> upper link: {children:?}"
     );
 
+    // The default figures of a leg with a tap (`tests/figures.rs` checks each scenario's set).
     for fig in [
-        "fig04_zmp_tracking",
         "fig09_joint_angles",
         "fig10_momentum",
         "fig11_zmp_in_sole",
-        "fig12_taps_torque",
+        "fig12_taps",
+        "joint_torques",
     ] {
         for ext in ["png", "svg"] {
             let p = dir.path().join("plots").join(format!("{fig}.{ext}"));

@@ -4,6 +4,7 @@
 //! names a robot model and configures zmp-sim's simulation; [`runner::run`] runs it tick by
 //! tick under an [`runner::Observer`], writes the MCAP log as it goes ([`log`]), and ends
 //! with a [`summary::Summary`] and the verdicts of the scenario's [`expect::Expectations`].
+//! [`figures`] are the plots a scenario declares (drawn by the front end).
 //! [`sweep`] builds the combinations of a parameter sweep and their rows. [`output`] writes
 //! files without losing anything (never over an input, atomically renamed when complete);
 //! [`recover()`] rewrites a log cut short as a finished one.
@@ -16,6 +17,7 @@
 pub mod assets;
 mod error;
 pub mod expect;
+pub mod figures;
 pub mod log;
 pub mod output;
 pub mod recover;

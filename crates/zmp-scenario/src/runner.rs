@@ -165,7 +165,12 @@ pub const GIT_REVISION: Option<&str> = option_env!("ZMP_GIT_REVISION");
 
 /// The metadata record of a run: what ran, with what, by which build. Nothing in it depends
 /// on where the checkout or the scenario file is, so two clones write the same bytes.
-fn metadata(loaded: &Loaded, model: &ResolvedModel) -> BTreeMap<String, String> {
+/// `figures` is the list [`Loaded::figures`] gives, which `zmp plot` redraws.
+fn metadata(
+    loaded: &Loaded,
+    model: &ResolvedModel,
+    figures: &[crate::figures::Figure],
+) -> BTreeMap<String, String> {
     let c = &loaded.scenario.sim;
     let m = &model.model;
     let mut meta = BTreeMap::from([
@@ -184,6 +189,10 @@ fn metadata(loaded: &Loaded, model: &ResolvedModel) -> BTreeMap<String, String> 
     if let Some(rev) = GIT_REVISION {
         meta.insert("git_revision".into(), rev.into());
     }
+    meta.insert(
+        crate::figures::METADATA_KEY.into(),
+        crate::figures::metadata_value(figures),
+    );
     meta
 }
 
@@ -196,9 +205,10 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
     if let Some(seed) = options.seed {
         loaded.scenario.sim.seed = seed;
     }
+    let figures = loaded.figures()?;
     let model = loaded.model()?;
     let mut sim = loaded.simulation(&model, options.max_steps)?;
-    let metadata = metadata(&loaded, &model);
+    let metadata = metadata(&loaded, &model, &figures);
     let mut log = match options.mcap {
         Some(path) => Some(Log::create(path, &model, &loaded.text, metadata.clone())?),
         None => None,

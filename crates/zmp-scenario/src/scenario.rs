@@ -11,6 +11,7 @@ use zmp_sim::{ResolvedModel, SimConfig, SimError, Simulation};
 use crate::assets::{self, BUILTIN_PREFIX};
 use crate::error::{Error, Location, Result};
 use crate::expect::Expectations;
+use crate::figures::{self, Figure};
 
 /// The `[scenario]` header.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -21,6 +22,11 @@ pub struct Header {
     /// One line: what the scenario reproduces.
     #[serde(default)]
     pub description: String,
+    /// The figures `zmp run --plots` and `zmp plot` draw, by name (`fig4`, `fig9`, `fig10`,
+    /// `fig11`, `fig12`, `fig13`, `torques`, `com`, `corner_forces`; see
+    /// [`crate::figures`]). Absent: [`crate::figures::defaults`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub figures: Option<Vec<Figure>>,
 }
 
 /// A whole scenario document.
@@ -81,13 +87,15 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<PathBuf>) -> Result<Load
             .map(|s| locate(text, s.start, key_at(text, s.start))),
         message: e.message().trim_end().to_owned(),
     })?;
-    Ok(Loaded {
+    let loaded = Loaded {
         scenario,
         text: text.to_owned(),
         base_dir,
         origin: origin.to_owned(),
         has_source: true,
-    })
+    };
+    loaded.figures()?;
+    Ok(loaded)
 }
 
 impl Loaded {
@@ -138,6 +146,21 @@ impl Loaded {
             base_dir,
             origin: origin.to_owned(),
             has_source: false,
+        }
+    }
+
+    /// The figures to draw: those `[scenario] figures` declares, or the defaults for this
+    /// scenario ([`figures::defaults`]). A declared figure the scenario cannot draw, listed
+    /// twice, or an empty list is an error naming the entry's line and key.
+    pub fn figures(&self) -> Result<Vec<Figure>> {
+        let sim = &self.scenario.sim;
+        match &self.scenario.scenario.figures {
+            None => Ok(figures::defaults(sim)),
+            Some(list) => match figures::check(list, sim) {
+                Ok(()) => Ok(list.clone()),
+                Err((_, why)) if list.is_empty() => Err(self.key_error("scenario.figures", why)),
+                Err((i, why)) => Err(self.key_error(&format!("scenario.figures.{i}"), why)),
+            },
         }
     }
 

@@ -122,11 +122,27 @@ struct Tail {
     max: f64,
 }
 
+/// The first tick (0-based) of the last fifth of the ticks `start..end`:
+/// `end - (end - start) / 5`.
+pub fn tail_start(start: u64, end: u64) -> u64 {
+    end - (end - start) / 5
+}
+
+/// The time (s) from which [`Summary::steady_state_error`] averages, for a run planned to
+/// last `duration` s at ticks of `dt` s (`round(duration / dt)` ticks): the sample time of
+/// the first tick of the last fifth (tick `i` ends at `(i + 1) dt`).
+pub fn steady_window_start(duration: f64, dt: f64) -> f64 {
+    // A plan of no tick has no window; the saturating cast gives 0 for NaN.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let planned = (duration / dt).round().max(1.0) as u64;
+    (tail_start(0, planned) + 1) as f64 * dt
+}
+
 impl Tail {
-    /// The last fifth of the ticks `start..end`: from `end - (end - start) / 5` on.
+    /// The last fifth of the ticks `start..end` (see [`tail_start`]).
     fn of(start: u64, end: u64) -> Self {
         Self {
-            from: end - (end - start) / 5,
+            from: tail_start(start, end),
             mean: Mean::default(),
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use zmp_scenario::figures;
 use zmp_scenario::log::Series;
 use zmp_scenario::output;
 
@@ -27,8 +28,33 @@ pub fn plot(log: &Path, dir: &Path, force: bool) -> Result<(), Failure> {
             series.time.last().copied().unwrap_or_default()
         );
     }
+    // The scenario attached to the log, and the figures its metadata lists (a log from
+    // before the list was recorded: the scenario's own list or defaults).
+    let text = series.scenario_text.as_deref().ok_or_else(|| {
+        Failure::Config(format!(
+            "{}: the log has no scenario attached (`scenario.toml`), which the figures need",
+            log.display()
+        ))
+    })?;
+    let origin = format!("{}:scenario.toml", log.display());
+    let loaded = zmp_scenario::parse(text, &origin, None)?;
+    let figures = match series.metadata.get(figures::METADATA_KEY) {
+        Some(list) => figures::parse_list(list).map_err(|e| {
+            Failure::Config(format!(
+                "{}: metadata `{}`: {e}",
+                log.display(),
+                figures::METADATA_KEY
+            ))
+        })?,
+        None => loaded.figures()?,
+    };
+    let input = plots::Input {
+        series: &series,
+        scenario: &loaded.scenario,
+        figures: &figures,
+    };
     let inputs = [("log", log.to_path_buf())];
-    for p in output::write_dir(dir, &inputs, force, |tmp| plots::write_all(&series, tmp))? {
+    for p in output::write_dir(dir, &inputs, force, |tmp| plots::write_all(&input, tmp))? {
         println!("{}", p.display());
     }
     Ok(())

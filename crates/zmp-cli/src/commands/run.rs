@@ -22,11 +22,11 @@ use crate::cli::RunArgs;
 use crate::exit::Failure;
 use crate::plots;
 
-/// The most samples kept for the plots, whatever the run's length: a figure is 1000 px
-/// wide, so 8192 points (about 3 MB of samples) draw every pixel column several times.
-/// A bounded buffer rather than the log read back: reading a log into columns costs memory
-/// in proportion to its length again, and a second pass over the file.
-const PLOT_SAMPLES: usize = 8192;
+/// The most samples kept for the plots, whatever the run's length ([`plots::MAX_POINTS`],
+/// about 3 MB of samples). A bounded buffer rather than the log read back: reading a log
+/// into columns costs memory in proportion to its length again, and a second pass over the
+/// file.
+const PLOT_SAMPLES: usize = plots::MAX_POINTS;
 
 /// A progress bar (on a terminal), the Ctrl-C flag and the samples kept for the plots.
 struct Progress {
@@ -63,6 +63,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         .scenario
         .unwrap_or_else(|| assets::DEFAULT_SCENARIO.to_owned());
     let loaded = zmp_scenario::load(&name)?;
+    let figures = loaded.figures()?;
     let stem = loaded.scenario.scenario.name.clone();
     // The scenario's name is the user's text: made a safe file name before it is a path.
     let file_stem = output::safe_file_name(&stem, "scenario");
@@ -133,8 +134,13 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             &outcome.joint_names,
             outcome.metadata.clone(),
         );
+        let input = plots::Input {
+            series: &series,
+            scenario: &loaded.scenario,
+            figures: &figures,
+        };
         plot_files = output::write_dir(&dir, &inputs, args.force, |tmp| {
-            plots::write_all(&series, tmp)
+            plots::write_all(&input, tmp)
         })?;
     }
     let compared = if args.compare && !outcome.interrupted {

@@ -30,6 +30,8 @@ use zmp_sim::ResolvedModel;
 const STATUS_TOPIC: &str = "/controller_status";
 const EVENT_TOPIC: &str = "/events";
 const TF_TOPIC: &str = "/tf";
+/// The name of the scenario's attachment.
+const SCENARIO_ATTACHMENT: &str = "scenario.toml";
 
 /// Foxglove's `foxglove.FrameTransforms` JSON schema (the fields the 3D panel reads).
 const FRAME_TRANSFORMS_SCHEMA: &str = r#"{
@@ -187,7 +189,7 @@ impl Log {
                 resolved.urdf.as_bytes().to_vec(),
             ),
             (
-                "scenario.toml".to_owned(),
+                SCENARIO_ATTACHMENT.to_owned(),
                 "application/toml",
                 scenario_text.as_bytes().to_vec(),
             ),

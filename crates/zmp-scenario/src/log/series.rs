@@ -7,7 +7,7 @@ use mcap::records::Record;
 use serde_json::Value;
 use zmp_sim::{Event, Sample, signals};
 
-use super::EVENT_TOPIC;
+use super::{EVENT_TOPIC, SCENARIO_ATTACHMENT};
 use crate::error::{Error, Result};
 
 /// Time series read back from a log (or taken from samples in memory), by the signal
@@ -19,8 +19,12 @@ pub struct Series {
     pub columns: BTreeMap<String, Vec<f64>>,
     /// The model's joint names, in chain order.
     pub joint_names: Vec<String>,
-    /// Events as `(time, kind)`.
-    pub events: Vec<(f64, String)>,
+    /// Events as `(time, message)`: the `/events` message, whose `kind` names the event
+    /// (`disturbance_start`, ...) beside its fields (`point`, `index`, `sensor`, ...).
+    pub events: Vec<(f64, Value)>,
+    /// The scenario attached to the log (`scenario.toml`), for a log read back; `None` for
+    /// samples in memory (the caller has the scenario) and for a log without it.
+    pub scenario_text: Option<String>,
     /// The metadata record `zmp`.
     pub metadata: BTreeMap<String, String>,
     /// For a log read back that ends before its summary (a killed run), where and why it
@@ -77,15 +81,7 @@ impl Series {
             .collect();
         let events = events
             .iter()
-            .map(|e| {
-                (
-                    e.time,
-                    serde_json::to_value(e)
-                        .ok()
-                        .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(str::to_owned)))
-                        .unwrap_or_default(),
-                )
-            })
+            .map(|e| (e.time, serde_json::to_value(e).unwrap_or(Value::Null)))
             .collect();
         Self {
             time: samples.iter().map(|s| s.time).collect(),
@@ -93,6 +89,7 @@ impl Series {
             joint_names: joint_names.to_vec(),
             events,
             metadata,
+            scenario_text: None,
             truncated: None,
         }
     }
@@ -110,12 +107,16 @@ impl Series {
         let mut events = Vec::new();
         let mut joint_names: Vec<String> = Vec::new();
         let mut metadata = BTreeMap::new();
+        let mut scenario_text = None;
         let scan = super::read::scan(path, |record| {
             match record {
                 Record::Channel(c) => {
                     channels.insert(c.id, c.topic.clone());
                 }
                 Record::Metadata(m) => metadata.extend(m.metadata.clone()),
+                Record::Attachment { header, data, .. } if header.name == SCENARIO_ATTACHMENT => {
+                    scenario_text = Some(String::from_utf8_lossy(data).into_owned());
+                }
                 Record::Message { header, data } => {
                     let Some(topic) = channels.get(&header.channel_id).map(String::as_str) else {
                         return Ok(());
@@ -125,11 +126,7 @@ impl Series {
                     };
                     let t = header.log_time as f64 * 1e-9;
                     if topic == EVENT_TOPIC {
-                        let kind = value
-                            .get("kind")
-                            .and_then(Value::as_str)
-                            .unwrap_or_default();
-                        events.push((t, kind.to_owned()));
+                        events.push((t, value));
                     } else if topics.contains(&topic) {
                         if Some(&topic) == topics.first() {
                             time.push(t);
@@ -174,6 +171,7 @@ impl Series {
             joint_names,
             events,
             metadata,
+            scenario_text,
             truncated: scan.cut,
         })
     }
