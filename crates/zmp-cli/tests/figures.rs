@@ -140,12 +140,14 @@ fn with_figures(dir: &Path, list: &str) -> String {
 fn a_bad_figures_entry_is_an_error_naming_line_and_key() {
     let dir = tempfile::tempdir().unwrap();
     for (list, key, why) in [
+        // An unknown name: the TOML parser's span is the array's, the message names it.
         (
             r#"["fig9", "fig99"]"#,
-            "`scenario.figures.1`",
+            "`scenario.figures`",
             "unknown figure `fig99`",
         ),
         (r#"["fig9", 3]"#, "`scenario.figures.1`", "invalid type"),
+        // A figure the scenario cannot draw is named by its index.
         (
             r#"["fig12"]"#,
             "`scenario.figures.0`",
