@@ -96,8 +96,7 @@ pub fn com(ctx: &Ctx<'_>) -> Result<Plot, Failure> {
 pub fn corner_forces(ctx: &Ctx<'_>) -> Result<Plot, Failure> {
     let mut lines = Vec::new();
     let mut truth = Vec::new();
-    for k in 0..4 {
-        let color = COLORS[k];
+    for (k, &color) in COLORS.iter().enumerate().take(4) {
         lines.push(Line::new(
             format!("cell {k} measured"),
             ctx.line(SignalId::CornerCalibrated, k, 1.0)?,
