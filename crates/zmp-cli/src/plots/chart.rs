@@ -252,9 +252,12 @@ where
         .map_err(e)?;
     let decimals = y_decimals(hi - lo);
     let y_format = move |v: &f64| tick_label(*v, decimals);
+    let t_decimals = y_decimals(t_end).saturating_sub(1);
+    let x_format = move |v: &f64| tick_label(*v, t_decimals);
     let mut mesh = chart.configure_mesh();
     mesh.y_desc(panel.y_label.as_str())
         .y_label_formatter(&y_format)
+        .x_label_formatter(&x_format)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 15))
         .light_line_style(RGBColor(238, 238, 238))
@@ -369,7 +372,7 @@ fn dash_by_time(pts: &[(f64, f64)], on: f64, period: f64) -> Vec<Vec<(f64, f64)>
     out
 }
 
-/// Decimals of the y tick labels for a range of `span`: one more than the tick step needs.
+/// Decimals of the tick labels for a range of `span`: one more than the tick step needs.
 fn y_decimals(span: f64) -> usize {
     let d = 1.0 - span.abs().max(1e-12).log10().floor();
     // Clamped to 0..=6, so the cast is exact.
