@@ -46,9 +46,13 @@ impl Stroke {
 
 /// One line of a panel, in the panel's units.
 pub struct Line {
+    /// Its legend entry (empty: none).
     pub label: String,
+    /// `(time in s, value in the panel's unit)`.
     pub points: Vec<(f64, f64)>,
+    /// Its colour.
     pub color: RGBColor,
+    /// How it is stroked, and so when it is drawn.
     pub stroke: Stroke,
 }
 
@@ -90,23 +94,32 @@ pub enum Band {
 
 /// A shaded region with its colour and legend (`None`: no legend entry).
 pub struct Shade {
+    /// What is shaded.
     pub band: Band,
+    /// Its colour, translucent.
     pub color: RGBAColor,
+    /// Its legend entry.
     pub label: Option<String>,
 }
 
 /// A vertical marker at `t` (s) labelled at the top of the panel.
 pub struct Marker {
+    /// Its time, s.
     pub t: f64,
+    /// The text at the top of the panel (a tap's point, a fault's kind and sensor).
     pub label: String,
 }
 
 /// One panel: lines against time with a y label.
 #[derive(Default)]
 pub struct Panel {
+    /// The y axis' label, with its unit.
     pub y_label: String,
+    /// The lines (drawn in the order of their strokes' layers).
     pub lines: Vec<Line>,
+    /// Shaded bands, under the lines.
     pub shades: Vec<Shade>,
+    /// Vertical markers, over the lines.
     pub markers: Vec<Marker>,
     /// The legend entry of the markers (`None`: none).
     pub marker_legend: Option<String>,
@@ -118,8 +131,11 @@ pub struct Panel {
 
 /// A figure: a title and its panels, sharing the time axis `0..t_end` (s).
 pub struct Plot {
+    /// The title (the paper's figure number and caption for its figures).
     pub title: String,
+    /// The panels, top to bottom; the last one has the time axis' label.
     pub panels: Vec<Panel>,
+    /// The end of the time axis, s.
     pub t_end: f64,
 }
 
