@@ -268,7 +268,7 @@ where
         .map_err(e)?;
     let decimals = y_decimals(hi - lo);
     let y_format = move |v: &f64| tick_label(*v, decimals);
-    let t_decimals = y_decimals(t_end).saturating_sub(1);
+    let t_decimals = y_decimals(t_end);
     let x_format = move |v: &f64| tick_label(*v, t_decimals);
     let mut mesh = chart.configure_mesh();
     mesh.y_desc(panel.y_label.as_str())
@@ -397,17 +397,15 @@ fn y_decimals(span: f64) -> usize {
     d
 }
 
-/// `v` with `decimals` decimals, never `-0.0`.
+/// `v` with at most `decimals` decimals (trailing zeros dropped), never `-0`.
 fn tick_label(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
-    if s.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        s.trim_start_matches('-').to_owned()
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
     } else {
         s
-    }
+    };
+    if s == "-0" { "0".to_owned() } else { s }
 }
 
 /// Whether marker `k`'s label is within 5% of the time axis of its neighbour's.
