@@ -329,7 +329,11 @@ fn the_taps_log_is_foxglove_native() {
 
     // zmp's own reader keeps the event kinds.
     let series = Series::read(&path).unwrap();
-    let kinds: Vec<&str> = series.events.iter().map(|e| e.1.as_str()).collect();
+    let kinds: Vec<&str> = series
+        .events
+        .iter()
+        .filter_map(|(_, e)| e.get("kind").and_then(serde_json::Value::as_str))
+        .collect();
     assert_eq!(
         kinds,
         events.iter().map(|e| e.1.as_str()).collect::<Vec<_>>()

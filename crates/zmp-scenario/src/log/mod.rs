@@ -33,6 +33,8 @@ use crate::error::{Error, Result};
 use zmp_sim::ResolvedModel;
 
 const STATUS_TOPIC: &str = "/controller_status";
+/// The name of the scenario's attachment.
+pub(super) const SCENARIO_ATTACHMENT: &str = "scenario.toml";
 
 fn flag_schema(topic: &str, fields: &[&str]) -> String {
     let props: Map<String, Value> = fields
@@ -187,7 +189,7 @@ impl Log {
                 resolved.urdf.as_bytes().to_vec(),
             ),
             (
-                "scenario.toml".to_owned(),
+                SCENARIO_ATTACHMENT.to_owned(),
                 "application/toml",
                 scenario_text.as_bytes().to_vec(),
             ),
