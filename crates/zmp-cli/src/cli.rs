@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 
 /// Balance control of a legged robot by angular momentum, with the ZMP as the actuating
 /// signal: run the paper's experiments in simulation.
@@ -55,7 +55,8 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Run the cartesian product of parameter values in parallel, one summary row per run.
+    /// Run the cartesian product of parameter values (times seeds), one CSV row of summary
+    /// figures per run, written as each finishes; Ctrl-C keeps every finished row.
     Sweep(SweepArgs),
 }
 
@@ -116,30 +117,36 @@ pub struct RunArgs {
 pub struct SweepArgs {
     /// Scenario file or built-in name.
     pub scenario: String,
-    /// `key=v1,v2,...` with `key` a dotted path in the scenario file, e.g.
-    /// `sim.controller.gain=5,10,20` or `sim.disturbances.0.force.0=1,2` (repeatable).
-    #[arg(long = "set", required = true)]
+    /// `key=V1,V2,...` with `key` a dotted path in the scenario file, e.g.
+    /// `sim.controller.gain=5,10,20` or `sim.disturbances.0.force.0=1,2`. Values are TOML,
+    /// split on the commas outside brackets and quotes (`sim.disturbances.0.force=[1,0,0],[2,0,0]`);
+    /// a repeated `--set` of a key adds values to it. The first key is the outermost loop.
+    #[arg(long = "set", required = true, value_name = "KEY=V1,V2,...")]
     pub set: Vec<String>,
-    /// Output format.
-    #[arg(long, value_enum, default_value = "csv")]
-    pub format: Format,
-    /// Write to this file instead of stdout (through `<file>.partial`, renamed when complete;
-    /// refused over the scenario file, and over an existing file unless --force).
+    /// The seeds of each combination: `1,2,3` or `1..100` (inclusive); the `seed` column
+    /// [default: the scenario's seed].
+    #[arg(long, value_name = "LIST|A..B")]
+    pub seeds: Option<String>,
+    /// Runs at once (threads). Rows are written in grid order whatever N: a finished row
+    /// waits only for the earlier ones.
+    #[arg(short, long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
+    pub jobs: u16,
+    /// Write the CSV to this file instead of stdout (through `<file>.partial`, one row
+    /// flushed as each run finishes, renamed when the sweep ends or is interrupted; refused
+    /// over the scenario file, and over an existing file unless --force).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Draw a robustness map (`.png` or `.svg`): the mean over seeds of --plot-figure over
+    /// the first two swept keys.
+    #[arg(long, value_name = "MAP.png|svg")]
+    pub plot: Option<PathBuf>,
+    /// The column the map shows (a summary figure, or `expectations_ok` as 0/1).
+    #[arg(long, default_value = "max_abs_k_error", requires = "plot")]
+    pub plot_figure: String,
     /// The most physics steps (ticks × substeps) each run may take.
     #[arg(long, default_value_t = zmp_sim::DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
-    /// Replace an existing output file.
+    /// Replace an existing output file or map.
     #[arg(long)]
     pub force: bool,
-}
-
-/// Output format of a sweep.
-#[derive(Clone, Copy, Debug, ValueEnum)]
-pub enum Format {
-    /// Comma-separated values with a header row.
-    Csv,
-    /// A JSON array of objects.
-    Json,
 }

@@ -9,6 +9,7 @@ mod cli;
 mod commands;
 mod exit;
 mod plots;
+mod sweep_map;
 
 use std::process::ExitCode;
 

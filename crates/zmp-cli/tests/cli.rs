@@ -329,7 +329,7 @@ fn sweep_gives_one_row_per_combination() {
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 5, "{out}");
     assert!(
-        lines[0].starts_with("sim.controller.gain,sim.seed,")
+        lines[0].starts_with("index,seed,sim.controller.gain,sim.seed,")
             && lines[0].contains("max_abs_k_error"),
         "{}",
         lines[0]

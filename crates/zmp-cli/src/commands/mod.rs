@@ -1,6 +1,7 @@
 //! One module per command; each returns `Ok` or the [`Failure`] that decides the exit code.
 
 mod list;
+mod observe;
 mod plot;
 mod recover;
 mod run;

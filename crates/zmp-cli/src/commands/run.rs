@@ -1,6 +1,6 @@
 //! `zmp run`: one scenario into an MCAP log, plots and a summary, with a progress bar and
-//! Ctrl-C, SIGTERM or SIGHUP stopping the run (the log is finished either way; the `ctrlc`
-//! crate's `termination` feature installs the one handler for all three).
+//! Ctrl-C, SIGTERM or SIGHUP stopping the run (the log is finished either way; see
+//! [`super::observe`]).
 //!
 //! Files (the rules are in [`zmp_scenario::output`] and `zmp run --help`): the log is written
 //! to `<log>.partial` and renamed onto the log path when the run ends; nothing is written
@@ -10,52 +10,17 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use zmp_scenario::log::Series;
 use zmp_scenario::output;
 use zmp_scenario::runner::Decimated;
-use zmp_scenario::{Flow, Loaded, Observer, Options, Outcome, Tick, assets};
+use zmp_scenario::{Loaded, Options, Outcome, assets};
 
+use super::observe::{PLOT_SAMPLES, Progress, stop_flag};
 use crate::cli::RunArgs;
 use crate::exit::Failure;
 use crate::plots;
-
-/// The most samples kept for the plots, whatever the run's length: a figure is 1000 px
-/// wide, so 8192 points (about 3 MB of samples) draw every pixel column several times.
-/// A bounded buffer rather than the log read back: reading a log into columns costs memory
-/// in proportion to its length again, and a second pass over the file.
-const PLOT_SAMPLES: usize = 8192;
-
-/// A progress bar (on a terminal), the Ctrl-C flag and the samples kept for the plots.
-struct Progress {
-    bar: ProgressBar,
-    stop: Arc<AtomicBool>,
-    /// `None` with `--no-plots`.
-    plot: Option<Decimated>,
-}
-
-impl Observer for Progress {
-    fn start(&mut self, total: u64) {
-        self.bar.set_length(total);
-        if let Some(plot) = &mut self.plot {
-            *plot = Decimated::new(total, PLOT_SAMPLES);
-        }
-    }
-
-    fn tick(&mut self, tick: &Tick<'_>) -> Flow {
-        self.bar.set_position(tick.done);
-        if let Some(plot) = &mut self.plot {
-            plot.push(tick.done, tick.sample);
-        }
-        if self.stop.load(Ordering::Relaxed) {
-            Flow::Stop
-        } else {
-            Flow::Continue
-        }
-    }
-}
 
 /// Runs the scenario of `args`.
 pub fn run(args: RunArgs) -> Result<(), Failure> {
@@ -81,11 +46,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     // After the check an earlier log is there only with --force.
     let earlier = mcap.exists();
     let partial = output::partial_path(&mcap);
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = Arc::clone(&stop);
-    // SIGINT, SIGTERM and SIGHUP (the `termination` feature). A second handler cannot be
-    // installed in one process; ignoring that is safe.
-    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+    let stop = stop_flag();
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(0)
     } else {

@@ -1,74 +1,214 @@
-//! `zmp sweep`: the combinations of `zmp_scenario::sweep::plan`, run in parallel with rayon,
-//! one row each.
+//! `zmp sweep`: the points of `zmp_scenario::sweep::plan` (all validated before any runs)
+//! run on `-j N` threads, one CSV row each through the `csv` crate, flushed as it is
+//! written, in grid order (a finished row waits only for the earlier ones); a progress bar
+//! on a terminal; Ctrl-C, SIGTERM or SIGHUP stop the runs under way and keep every finished
+//! row (exit 1); `--plot` draws the robustness map of the finished rows.
 
-use std::io::Write;
+use std::collections::BTreeMap;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, mpsc};
 
-use rayon::prelude::*;
-use serde_json::{Map, Value};
-use zmp_scenario::sweep::{self, Setting};
-use zmp_scenario::{Options, output, runner::Unobserved};
+use indicatif::{ProgressBar, ProgressStyle};
+use zmp_scenario::output;
+use zmp_scenario::sweep::{self, Grid, Point, Row};
 
-use crate::cli::{Format, SweepArgs};
+use super::observe::{Progress, stop_flag};
+use crate::cli::SweepArgs;
 use crate::exit::Failure;
+use crate::sweep_map;
 
-/// Runs the sweep and writes one row per combination.
+/// How a sweep's runs ended.
+struct Ended {
+    /// The finished rows, in grid order.
+    rows: Vec<Row>,
+    /// Whether Ctrl-C (or SIGTERM, SIGHUP) stopped it.
+    interrupted: bool,
+    /// The first run that failed, if one did (the runs after it were not started).
+    failed: Option<Failure>,
+}
+
+/// Runs the sweep of `args`.
 pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let base = zmp_scenario::load(&args.scenario)?;
-    let settings: Vec<Setting> = args
-        .set
-        .iter()
-        .map(|s| sweep::parse_setting(s))
-        .collect::<Result<_, _>>()?;
-    let combinations = sweep::plan(&base, &settings, args.max_steps)?;
-    let inputs = super::inputs(&args.scenario, &base);
-    if let Some(p) = &args.output {
-        // Refused before anything runs.
-        output::check(p, &inputs, args.force)?;
+    let mut grid = Grid::default();
+    for s in &args.set {
+        grid.add_arg(s)?;
     }
-    let rows: Vec<Result<Map<String, Value>, Failure>> = combinations
-        .par_iter()
-        .map(|c| {
-            let options = Options {
-                max_steps: args.max_steps,
-                ..Options::default()
-            };
-            let o = zmp_scenario::run(&c.scenario, &options, &mut Unobserved)?;
-            Ok(sweep::row(c, &o))
-        })
-        .collect();
-    let rows: Vec<Map<String, Value>> = rows.into_iter().collect::<Result<_, _>>()?;
-    let text = match args.format {
-        Format::Json => serde_json::to_string_pretty(&rows).unwrap_or_default(),
-        Format::Csv => {
-            // The swept keys first, in the order given, then the figures.
-            let swept: Vec<String> = settings.iter().map(|s| s.key.clone()).collect();
-            let rest: Vec<String> = rows
-                .first()
-                .map(|r| r.keys().filter(|k| !swept.contains(k)).cloned().collect())
-                .unwrap_or_default();
-            let header: Vec<String> = swept.into_iter().chain(rest).collect();
-            let mut out = header.join(",") + "\n";
-            for r in &rows {
-                let cells: Vec<String> = header
-                    .iter()
-                    .map(|k| match r.get(k) {
-                        Some(Value::String(s)) => s.clone(),
-                        Some(Value::Null) | None => String::new(),
-                        Some(v) => v.to_string(),
-                    })
-                    .collect();
-                out += &(cells.join(",") + "\n");
+    grid.seeds = args.seeds.as_deref().map(sweep::parse_seeds).transpose()?;
+    let header = Row::header(&grid.keys());
+    let map = args
+        .plot
+        .as_deref()
+        .map(|p| sweep_map::Map::new(p, &grid, &header, &args.plot_figure))
+        .transpose()?;
+    let points = sweep::plan(&base, &grid, args.max_steps)?;
+    let inputs = super::inputs(&args.scenario, &base);
+    for target in [&args.output, &args.plot].into_iter().flatten() {
+        // Refused before anything runs.
+        output::check(target, &inputs, args.force)?;
+    }
+    let earlier = args.output.as_deref().is_some_and(Path::exists);
+    let (partial, sink): (Option<PathBuf>, Box<dyn Write>) = match &args.output {
+        Some(p) => {
+            let (partial, file) = output::create_partial(p, args.force)?;
+            (Some(partial), Box::new(file))
+        }
+        None => (None, Box::new(std::io::stdout())),
+    };
+    let written = partial.clone();
+    let write_err = move |e: csv::Error| -> Failure {
+        let place = written
+            .as_deref()
+            .map_or_else(|| "stdout".to_owned(), |p| p.display().to_string());
+        Failure::Runtime(format!("{place}: {e}"))
+    };
+    let mut csv = csv::Writer::from_writer(sink);
+    csv.write_record(&header).map_err(&write_err)?;
+    csv.flush().map_err(|e| write_err(e.into()))?;
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(points.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} runs ({eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let stop = stop_flag();
+    let ended = run_points(&points, usize::from(args.jobs), &stop, &bar, |row| {
+        csv.write_record(row.texts()).map_err(&write_err)?;
+        csv.flush().map_err(|e| write_err(e.into()))
+    });
+    bar.finish_and_clear();
+    drop(csv);
+    let ended = match ended {
+        Ok(e) => e,
+        Err(e) => {
+            // A failed write: the file is not a table of rows.
+            if let Some(p) = &partial {
+                output::discard(p);
             }
-            out
+            return Err(e);
         }
     };
-    match &args.output {
-        // Through `<file>.partial`, renamed when complete; never over the scenario or model.
-        Some(p) => output::write_file(p, &inputs, args.force, |f| {
-            f.write_all(text.as_bytes())
-                .map_err(|e| zmp_scenario::Error::io(output::partial_path(p), e))
-        })?,
-        None => print!("{text}"),
+    // An interrupted sweep never replaces an earlier file: its rows stay beside it.
+    let kept_beside = ended.interrupted && earlier;
+    let file = match (&args.output, &partial) {
+        (Some(target), Some(partial)) if !kept_beside => {
+            output::commit(partial, target)?;
+            Some(target.clone())
+        }
+        (_, p) => p.clone(),
+    };
+    // The map of the finished rows, if any finished.
+    if let (Some(map), Some(path), false) = (&map, &args.plot, ended.rows.is_empty()) {
+        map.write(path, &ended.rows)?;
+    }
+    let total = points.len();
+    let place = file.map_or_else(|| "stdout".to_owned(), |p| p.display().to_string());
+    if let Some(e) = ended.failed {
+        return Err(Failure::Runtime(format!(
+            "{e} ({} of {total} rows written to {place})",
+            ended.rows.len()
+        )));
+    }
+    if ended.interrupted {
+        return Err(Failure::Runtime(format!(
+            "interrupted: {} of {total} rows written to {place}{}",
+            ended.rows.len(),
+            if kept_beside {
+                " (an interrupted sweep does not replace the earlier file)"
+            } else {
+                ""
+            }
+        )));
     }
     Ok(())
+}
+
+/// Runs `points` on `jobs` threads, passing each finished row to `write` in grid order (a
+/// row waits for the earlier ones only; once one is missing, interrupted or failed, the
+/// later finished rows follow in order at the end). Stops starting runs when `stop` is set
+/// or a run fails; an error of `write` stops every run.
+fn run_points(
+    points: &[Point],
+    jobs: usize,
+    stop: &Arc<AtomicBool>,
+    bar: &ProgressBar,
+    mut write: impl FnMut(&Row) -> Result<(), Failure>,
+) -> Result<Ended, Failure> {
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let (tx, rx) = mpsc::channel::<(usize, Result<Option<Row>, Failure>)>();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(points.len()) {
+            let tx = tx.clone();
+            let (next, failed) = (&next, &failed);
+            scope.spawn(move || {
+                while !stop.load(Ordering::Relaxed) && !failed.load(Ordering::Relaxed) {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(point) = points.get(i) else { break };
+                    let mut observer = Progress {
+                        bar: ProgressBar::hidden(),
+                        stop: Arc::clone(stop),
+                        plot: None,
+                    };
+                    let result = point
+                        .run(&mut observer)
+                        .map(|o| (!o.interrupted).then(|| point.row(&o)))
+                        .map_err(Failure::from);
+                    failed.fetch_or(result.is_err(), Ordering::Relaxed);
+                    if tx.send((i, result)).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        let mut ended = Ended {
+            rows: Vec::new(),
+            interrupted: false,
+            failed: None,
+        };
+        let mut pending: BTreeMap<usize, Option<Row>> = BTreeMap::new();
+        let mut in_order = 0;
+        let mut gap = false;
+        for (i, result) in rx {
+            bar.inc(1);
+            let row = match result {
+                Ok(row) => {
+                    ended.interrupted |= row.is_none();
+                    row
+                }
+                Err(e) => {
+                    ended.failed.get_or_insert(e);
+                    None
+                }
+            };
+            pending.insert(i, row);
+            while !gap {
+                match pending.remove(&in_order) {
+                    Some(Some(row)) => {
+                        if let Err(e) = write(&row) {
+                            stop.store(true, Ordering::Relaxed);
+                            return Err(e);
+                        }
+                        ended.rows.push(row);
+                        in_order += 1;
+                    }
+                    Some(None) => gap = true,
+                    None => break,
+                }
+            }
+        }
+        // After a gap: the later rows that finished, in order.
+        for row in pending.into_values().flatten() {
+            write(&row)?;
+            ended.rows.push(row);
+        }
+        ended.interrupted |= stop.load(Ordering::Relaxed);
+        Ok(ended)
+    })
 }

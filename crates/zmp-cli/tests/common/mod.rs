@@ -119,3 +119,16 @@ pub fn zmp_within(args: &[&str], dir: &Path, limit: Duration) -> Output {
     }
     child.wait_with_output().expect("output")
 }
+
+/// Waits until `path` holds at least `lines` complete lines (a sweep's CSV growing row by row).
+pub fn wait_for_lines(path: &Path, lines: usize) {
+    let start = Instant::now();
+    while std::fs::read(path).map_or(true, |b| b.iter().filter(|c| **c == b'\n').count() < lines) {
+        assert!(
+            start.elapsed().as_secs() < 180,
+            "{} never reached {lines} lines",
+            path.display()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
