@@ -13,6 +13,7 @@
 //! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
 //! - [`sim::run_scenario`]: a scenario in the rapier simulation, exactly as `zmp run`.
 //! - [`signals::signals`]: the signal table, the names of `run_scenario`'s samples.
+//! - [`sweep`]: the points and rows of `zmp.sweep`, the same as `zmp sweep`'s.
 //!
 //! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
 
@@ -24,6 +25,7 @@ mod rig;
 mod shared;
 mod signals;
 mod sim;
+mod sweep;
 
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -66,6 +68,8 @@ fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(sim::builtin_scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(signals::signals, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_points, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_run, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

@@ -21,7 +21,7 @@ const SIGNAL_CHECK: Duration = Duration::from_millis(10);
 
 /// A scenario from a dict (the TOML structure, converted directly: an error names the key
 /// path), a TOML text, a path or a built-in name.
-fn load(source: &Bound<'_, PyAny>) -> PyResult<Loaded> {
+pub(crate) fn load(source: &Bound<'_, PyAny>) -> PyResult<Loaded> {
     let cwd = std::env::current_dir().ok();
     if source.is_instance_of::<PyDict>() {
         let scenario: Scenario = errors::from_python(source, Kind::Config, "")?;
@@ -44,14 +44,26 @@ fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py,
 }
 
 /// The observer of a run from Python: the selected columns of every `every`-th tick, and a
-/// look for pending signals every [`SIGNAL_CHECK`].
-struct Collect {
+/// look for pending signals every [`SIGNAL_CHECK`] (with no column: the signals only).
+pub(crate) struct Collect {
     columns: Vec<(Column, Vec<f64>)>,
     every: Every,
     checked: Instant,
     /// The signal handler's exception (e.g. `KeyboardInterrupt`) that stopped the run, or an
     /// allocation refused.
-    error: Option<PyErr>,
+    pub(crate) error: Option<PyErr>,
+}
+
+impl Collect {
+    /// An observer that keeps no sample and only looks for pending signals.
+    pub(crate) fn signals_only() -> Self {
+        Self {
+            columns: Vec::new(),
+            every: Every(NonZeroU64::MIN),
+            checked: Instant::now(),
+            error: None,
+        }
+    }
 }
 
 impl Observer for Collect {

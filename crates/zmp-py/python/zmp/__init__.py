@@ -20,6 +20,8 @@ z = -h. SI units throughout.
 - ``FixedFootRig``: the analytic leg on a fixed foot, to close the loop without a simulator.
 - ``run_scenario``: a TOML scenario (dict, text, path or built-in name) in the rapier
   simulation exactly as ``zmp run`` runs it; every signal back as numpy arrays.
+- ``sweep``: a scenario over a grid of values and seeds, serially or on any
+  ``concurrent.futures.Executor`` (a process pool, a Dask cluster): the rows of ``zmp sweep``.
 - ``signals``: the signal table: the name, unit and description of every sample column.
 - ``Status``: the controller's status flags; ``ZmpError`` and its subclasses ``ConfigError``,
   ``ModelError``, ``InputError`` (each also a ``ValueError``), ``SimulationError`` (also a
@@ -50,6 +52,7 @@ from ._zmp import (
     run_scenario,
     signals,
 )
+from ._sweep import sweep
 
 #: The status flags of a controller tick, as an ``enum.IntFlag`` built from zmp-core's bits:
 #: CLAMPED (the wanted ZMP left the sole less its margin), SATURATED (torque limit),
@@ -87,4 +90,5 @@ __all__ = [
     "builtin_scenarios",
     "run_scenario",
     "signals",
+    "sweep",
 ]

@@ -280,3 +280,23 @@ def signals(joint_names: Sequence[str]) -> List[Dict[str, str]]:
     message path without its leading slash: ``momentum.true``, ``joints.knee.angle``,
     ``corner_forces.raw[0]``), ``topic``, ``field``, ``unit``, ``description`` and ``kind``
     (``float``, ``integer`` or ``boolean``)."""
+    ...
+
+# Sweeps (``zmp.sweep`` in ``zmp/_sweep.py`` calls these). A point and a row are typed
+# ``Dict[str, Any]``: no ``SweepRow`` TypedDict yet (``zmp/types.py`` is not on main).
+def sweep_points(
+    scenario: Union[Dict[str, Any], str, "os.PathLike[str]"],
+    grid: Dict[str, Sequence[Any]],
+    *,
+    seeds: Optional[Sequence[int]] = None,
+    max_steps: Optional[int] = None,
+) -> List[Dict[str, Any]]:
+    """The points of a sweep, validated before any runs, as dicts (they pickle) in grid order
+    (the first key the outermost loop, the seeds innermost). Raises ConfigError for a bad key
+    or value (naming both), ModelError for a bad model."""
+    ...
+
+def sweep_run(point: Dict[str, Any]) -> Dict[str, Any]:
+    """Runs one point of ``sweep_points`` (the interpreter released) and returns its row:
+    ``index``, ``seed``, the swept keys, the summary figures (SI units, None without data)
+    and ``expectations_ok``, in that order. Ctrl-C raises KeyboardInterrupt."""

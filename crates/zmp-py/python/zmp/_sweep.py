@@ -1,0 +1,53 @@
+"""``zmp.sweep``: a parameter sweep, serially or on any ``concurrent.futures.Executor``.
+
+The points are planned and validated in Rust (zmp-scenario's grid, the same as ``zmp
+sweep``'s) before anything runs; each point is a plain dict (the scenario text with its
+values set, the seed, the model directory), so it pickles to another process or machine, and
+each row is the row ``zmp sweep`` writes as CSV.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import Executor
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+
+from . import _zmp
+
+
+def run_point(point: Dict[str, Any]) -> Dict[str, Any]:
+    """Runs one point of a sweep and returns its row (what an executor's workers call; a
+    module-level function, so it pickles by name)."""
+    return _zmp.sweep_run(point)
+
+
+def sweep(
+    scenario: Union[Dict[str, Any], str, "os.PathLike[str]"],
+    grid: Dict[str, Sequence[Any]],
+    *,
+    seeds: Optional[Iterable[int]] = None,
+    executor: Optional[Executor] = None,
+    max_steps: Optional[int] = None,
+) -> List[Dict[str, Any]]:
+    """Runs ``scenario`` (a dict, TOML text, path or built-in name, as ``run_scenario`` takes
+    it) at every combination of ``grid`` (``{dotted key: [values]}``, e.g.
+    ``{"sim.controller.gain": [5, 10], "sim.disturbances.1.force.0": [1.0, 2.0]}``; the
+    first key is the outermost loop) times ``seeds`` (default: the scenario's seed).
+
+    Returns one dict per run, in grid order: ``index``, ``seed``, the swept keys, the summary
+    figures (SI units; ``None`` where a figure has no data) and ``expectations_ok``: the rows
+    ``zmp sweep`` writes. Every combination is validated before any runs (a bad value is a
+    ``zmp.ConfigError`` naming the key and the value).
+
+    ``executor``: any ``concurrent.futures.Executor`` runs the points, e.g.
+    ``ProcessPoolExecutor(4)`` or a Dask cluster's ``Client(...).get_executor()``; the rows
+    are the same as the serial ones. Without one the points run here, one after the other,
+    each with the interpreter released. A worker on another machine needs the same zmp
+    installed, and the model file at the same path unless the model is ``builtin:``.
+    """
+    points = _zmp.sweep_points(
+        scenario, dict(grid), seeds=None if seeds is None else list(seeds), max_steps=max_steps
+    )
+    if executor is None:
+        return [run_point(p) for p in points]
+    return list(executor.map(run_point, points))
