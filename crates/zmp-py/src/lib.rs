@@ -13,7 +13,7 @@
 //! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
 //! - [`sim::run_scenario`]: a scenario in the rapier simulation, exactly as `zmp run`.
 //! - [`signals::signals`]: the signal table, the names of `run_scenario`'s samples.
-//! - [`sweep`]: the points and rows of `zmp.sweep`, the same as `zmp sweep`'s.
+//! - `sweep`: the points and rows of `zmp.sweep`, the same as `zmp sweep`'s.
 //!
 //! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
 
