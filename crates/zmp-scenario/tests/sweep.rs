@@ -27,7 +27,10 @@ fn points_are_in_grid_order_and_self_contained() {
         assert_eq!(p.index, i);
         assert_eq!(p.seed, [1, 2, 3][i % 3]);
         assert_eq!(p.values[0].1.as_float(), Some([5.0, 20.0][i / 3]));
-        assert_eq!(p.load().unwrap().scenario.sim.controller.gain, [5.0, 20.0][i / 3]);
+        assert_eq!(
+            p.load().unwrap().scenario.sim.controller.gain,
+            [5.0, 20.0][i / 3]
+        );
     }
     // Through JSON and back (as to a worker), the same point and the same row as the
     // scenario run directly with the point's values and seed.
@@ -55,15 +58,23 @@ fn points_are_in_grid_order_and_self_contained() {
 #[test]
 fn a_bad_value_is_named_before_anything_runs() {
     let base = zmp_scenario::load("momentum-zero").unwrap();
-    let e = sweep::plan(&base, &grid(&["sim.controller.gain=5.0,-1.0"], None), u64::MAX)
-        .unwrap_err()
-        .to_string();
+    let e = sweep::plan(
+        &base,
+        &grid(&["sim.controller.gain=5.0,-1.0"], None),
+        u64::MAX,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.starts_with("sim.controller.gain=-1.0: "), "{e}");
     assert!(e.contains("`sim.controller.gain`"), "{e}");
     let taps = zmp_scenario::load("taps").unwrap();
-    let e = sweep::plan(&taps, &grid(&["sim.disturbances.9.force=1.0"], None), u64::MAX)
-        .unwrap_err()
-        .to_string();
+    let e = sweep::plan(
+        &taps,
+        &grid(&["sim.disturbances.9.force=1.0"], None),
+        u64::MAX,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("index 9 out of 3"), "{e}");
     let e = sweep::plan(&base, &grid(&["sim.seed=1,2"], Some("1")), u64::MAX)
         .unwrap_err()
