@@ -15,6 +15,7 @@
 //! - [`signals::signals`]: the signal table, the names of `run_scenario`'s samples.
 //! - `model::load_model`, `model::sim_defaults`: the simulator's model and default
 //!   configuration as dicts (for building the same robot in another engine).
+//! - `sweep`: the points and rows of `zmp.sweep`, the same as `zmp sweep`'s.
 //!
 //! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
 
@@ -27,6 +28,7 @@ mod rig;
 mod shared;
 mod signals;
 mod sim;
+mod sweep;
 
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -70,6 +72,8 @@ fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(signals::signals, m)?)?;
     m.add_function(wrap_pyfunction!(model::load_model, m)?)?;
     m.add_function(wrap_pyfunction!(model::sim_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_points, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_run, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

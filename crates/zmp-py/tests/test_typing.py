@@ -299,10 +299,13 @@ def test_leg_controller_and_rig_dicts_are_typed():
 
 
 def test_the_sweep_row_is_the_summary_and_its_own_keys():
-    """`zmp.sweep` is another branch's work: the row's keys from the issue's specification,
-    here as the TypedDict declares them (the swept keys are the row's other keys)."""
+    """A real row of `zmp.sweep` is a `SweepRow` plus the swept keys."""
     hints = typing.get_type_hints(zt.SweepRow)
     assert set(hints) == set(typing.get_type_hints(zt.Summary)) | {"index", "seed", "expectations_ok"}
-    sweep = getattr(zmp, "sweep", None)
-    if sweep is None:
-        print("zmp.sweep is not on this branch: SweepRow checked against the specification only")
+    grid = {"sim.duration": [0.05], "sim.controller.gain": [5.0, 10.0]}
+    rows = zmp.sweep("momentum-zero", grid, seeds=[1])
+    assert len(rows) == 2
+    for i, row in enumerate(rows):
+        swept = {k: v for k, v in row.items() if k in grid}
+        assert set(swept) == set(grid), row.keys()
+        conforms({k: v for k, v in row.items() if k not in grid}, zt.SweepRow, f"row {i}")

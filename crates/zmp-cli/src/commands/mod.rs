@@ -2,6 +2,7 @@
 
 mod completions;
 mod list;
+mod observe;
 mod plot;
 mod recover;
 mod run;

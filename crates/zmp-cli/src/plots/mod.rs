@@ -58,7 +58,7 @@ fn darker(c: RGBColor) -> RGBColor {
     RGBColor(d(c.0), d(c.1), d(c.2))
 }
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The font is compiled in; a failure here would be a corrupt build.

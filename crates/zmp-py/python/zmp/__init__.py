@@ -20,6 +20,8 @@ z = -h. SI units throughout.
 - ``FixedFootRig``: the analytic leg on a fixed foot, to close the loop without a simulator.
 - ``run_scenario``: a TOML scenario (dict, text, path or built-in name) in the rapier
   simulation exactly as ``zmp run`` runs it; every signal back as numpy arrays.
+- ``sweep``: a scenario over a grid of values and seeds, serially or on any
+  ``concurrent.futures.Executor`` (a process pool, a Dask cluster): the rows of ``zmp sweep``.
 - ``signals``: the signal table: the name, unit and description of every sample column.
 - ``load_model``, ``sim_defaults``: the simulator's model (a URDF as zmp-sim loads it) and
   its default configuration as dicts, to build the same robot in another engine.
@@ -56,6 +58,7 @@ from ._zmp import (
 )
 from ._dataframe import to_dataframe
 from ._status import Status
+from ._sweep import sweep
 
 __all__ = [
     "DETACH_THRESHOLD",
@@ -77,6 +80,7 @@ __all__ = [
     "run_scenario",
     "signals",
     "sim_defaults",
+    "sweep",
     "to_dataframe",
     "types",
 ]

@@ -453,3 +453,22 @@ def sim_defaults() -> dict[str, Any]:
     its default): ``dt`` s, ``substeps``, ``gravity`` m/s^2, ``ground`` (``friction``,
     ``corner_radius`` m), ``sensors``, ``controller``, ..."""
     ...
+
+# Sweeps (``zmp.sweep`` in ``zmp/_sweep.py`` calls these). A point is a plain dict (it
+# pickles); a row is a ``types.SweepRow`` plus the swept keys.
+def sweep_points(
+    scenario: Union[dict[str, Any], str, "os.PathLike[str]"],
+    grid: dict[str, Sequence[Any]],
+    *,
+    seeds: Optional[Sequence[int]] = None,
+    max_steps: Optional[int] = None,
+) -> list[dict[str, Any]]:
+    """The points of a sweep, validated before any runs, as dicts (they pickle) in grid order
+    (the first key the outermost loop, the seeds innermost). Raises ConfigError for a bad key
+    or value (naming both), ModelError for a bad model."""
+    ...
+
+def sweep_run(point: dict[str, Any]) -> dict[str, Any]:
+    """Runs one point of ``sweep_points`` (the interpreter released) and returns its row:
+    ``index``, ``seed``, the swept keys, the summary figures (SI units, None without data)
+    and ``expectations_ok``, in that order. Ctrl-C raises KeyboardInterrupt."""

@@ -352,9 +352,8 @@ class RunResult(TypedDict):
 
 
 class SweepRow(Summary):
-    """One run of a sweep, from the issue's specification (``zmp.sweep`` was not on this
-    branch when this was written): its ``index`` in the plan, its ``seed``, every figure of
-    ``Summary`` and ``expectations_ok`` (every expectation held). The swept keys (dotted
+    """One row of ``zmp.sweep`` (and of ``zmp sweep``'s CSV): its ``index`` in the plan, its
+    ``seed``, every figure of ``Summary`` and ``expectations_ok`` (every expectation held). The swept keys (dotted
     paths such as ``"sim.controller.gain"``) are in the row too, under their own names, which
     a TypedDict cannot declare: read them through ``typing.cast(Mapping[str, object], row)``.
     """
