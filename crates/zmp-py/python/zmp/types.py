@@ -326,13 +326,15 @@ class _Metadata(TypedDict):
     gain: str
     sole_heel: str
     sole_toe: str
+    figures: str
 
 
 class Metadata(_Metadata, total=False):
     """The log's metadata record, every value a string: the scenario's name, its source,
     the seed, zmp's version, the model as the scenario names it, the robot, the joints
-    (comma-separated), dt (s), the gain (1/s), the sole's heel and toe (m); ``git_revision``
-    when the build could tell."""
+    (comma-separated), dt (s), the gain (1/s), the sole's heel and toe (m), the figures the
+    scenario declares (comma-separated names, ``fig9,fig10,...``, what ``zmp plot`` redraws);
+    ``git_revision`` when the build could tell."""
 
     git_revision: str
 
