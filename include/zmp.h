@@ -344,11 +344,11 @@
 #define ZMP_TANGENTIAL_MODEL 2
 
 /**
- * 64-bit words of `zmp_controller`: the Rust controller for six links with its tag is 1,112
- * bytes (every addition's state and the fault detector's included), rounded up to 1,152 so
+ * 64-bit words of `zmp_controller`: the Rust controller for six links with its tag is 1,244
+ * bytes (every addition's state and the fault detector's included), rounded up to 1,280 so
  * that a few more bytes of state in zmp-core need no change of this ABI.
  */
-#define ZMP_CONTROLLER_WORDS 144
+#define ZMP_CONTROLLER_WORDS 160
 
 /**
  * Size of a `zmp_controller`, bytes.
@@ -562,6 +562,23 @@ typedef struct zmp_estimator {
    * Standard deviation `sigma_a` of the model's acceleration error, rad/s².
    */
   float acceleration_noise;
+  /**
+   * Non-zero: the joints' friction below is in the model (zmp-core's `JointFriction`).
+   */
+  uint32_t has_friction;
+  /**
+   * Coulomb friction per joint, N m (>= 0), joint 0 (the ankle) first; the entries
+   * beyond the chain's joints are ignored.
+   */
+  float coulomb[ZMP_MAX_LINKS];
+  /**
+   * Viscous friction per joint, N m s/rad (>= 0).
+   */
+  float viscous[ZMP_MAX_LINKS];
+  /**
+   * The rate over which the Coulomb term ramps from 0 to its value, rad/s (> 0).
+   */
+  float stiction_rate;
 } zmp_estimator;
 
 /**

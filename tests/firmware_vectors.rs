@@ -9,7 +9,7 @@
 //!
 //! The run: the leg (`reference::DESKTOP_LEG`) on a fixed foot, integrated in f64 with
 //! `dynamics::forward_dynamics` (four semi-implicit Euler substeps per 1 ms tick). The ankle
-//! gets the torque of the f32 `MomentumController` with every addition on (`ControllerConfig::with_additions`: posture loop, estimator with `F_T` from its model, disturbance observer) and
+//! gets the torque of the f32 `MomentumController` with every addition on (`ControllerConfig::with_additions`: posture loop, estimator with `F_T` from its model and the leg's joint friction, disturbance observer) and
 //! `K_ref = 0` (a step to 0.002 N m s at 0.3 s); the knee is a PD servo on a 1 Hz, 0.3 rad
 //! sinusoid that fades in over 0.1 s. The controller sees what sensors give, rounded to f32:
 //! encoder angles quantised to 2^14 counts per turn, rates, and four corner forces made from
@@ -22,7 +22,8 @@
 use std::fmt::Write as _;
 use zmp_core::{
     ControllerConfig, JointState, MomentumController, TickInput, TickOutput, dynamics,
-    forward_kinematics, reaction, reference::DESKTOP_LEG,
+    forward_kinematics, reaction,
+    reference::{DESKTOP_LEG, DESKTOP_LEG_FRICTION},
 };
 
 const DT: f64 = 1e-3;
@@ -87,7 +88,9 @@ fn quantise_angle(q: f64) -> f32 {
 fn generate() -> Vec<(TickInput<f32, LINKS>, TickOutput<f32>)> {
     let chain = DESKTOP_LEG;
     let chain32 = chain.cast::<f32>();
-    let config = ControllerConfig::for_chain(&chain32).with_additions();
+    let config = ControllerConfig::for_chain(&chain32)
+        .with_additions()
+        .with_friction(DESKTOP_LEG_FRICTION.cast());
     let mut ctl = MomentumController::new(chain32, config)
         .expect("the reference leg and the configuration with every addition are valid");
     let mut noise = Noise(0x2545_f491);
@@ -368,6 +371,25 @@ fn render_c(rows: &[(TickInput<f32, LINKS>, TickOutput<f32>)]) -> String {
         let _ = writeln!(s, "    m.{path} = zmp_vec_f32({});", bits(*v));
     }
     let _ = writeln!(s, "    m.n_links = {n};\n    return m;\n}}\n");
+    let friction = DESKTOP_LEG_FRICTION.cast::<f32>();
+    s.push_str(
+        "/** The estimator's friction model of the recorded run:\n    \
+         zmp_core::reference::DESKTOP_LEG_FRICTION cast to f32. */\n\
+         static inline void zmp_vec_friction(zmp_estimator *e) {\n    e->has_friction = 1;\n",
+    );
+    for (j, (c, v)) in friction.coulomb.iter().zip(&friction.viscous).enumerate() {
+        let _ = writeln!(
+            s,
+            "    e->coulomb[{j}] = zmp_vec_f32({});\n    e->viscous[{j}] = zmp_vec_f32({});",
+            bits(*c),
+            bits(*v)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "    e->stiction_rate = zmp_vec_f32({});\n}}\n",
+        bits(friction.stiction_rate)
+    );
     let table = |s: &mut String, what: &str, name: &str, width: &str, rows: Vec<Vec<u32>>| {
         let _ = writeln!(
             s,

@@ -62,6 +62,7 @@ zmp_input zmp_check_input(uint32_t k) {
 void zmp_check_setup(zmp_model *model, zmp_config *config) {
     *model = zmp_vec_model();
     *config = zmp_config_with_additions(zmp_config_default(model));
+    zmp_vec_friction(&config->estimator);
 }
 
 /* Ticks `ctl` through ticks [from, to) and compares each with the host; returns mismatches. */

@@ -17,8 +17,8 @@ use zmp_core::any::{AnyChain, AnyController, MAX_LINKS, array_from};
 use zmp_core::reference::DESKTOP_LEG;
 use zmp_core::{
     Calibration, ControllerConfig, EstimatorConfig, FaultConfig, FilterState, Foot, JointEstimate,
-    Link, ObserverConfig, PostureConfig, Real, Sagittal, Sole, SolePoint, Status, TangentialForce,
-    TickOutput,
+    JointFriction, Link, ObserverConfig, PostureConfig, Real, Sagittal, Sole, SolePoint, Status,
+    TangentialForce, TickOutput,
 };
 
 /// A float type the target runs in: [`Real`], and widening to `f64` for the checks.
@@ -138,6 +138,11 @@ fn config<T: Float>(u: &mut Unstructured<'_>, h: f64) -> ControllerConfig<T> {
         estimator: additions.then(|| EstimatorConfig {
             angle_noise: real(u, 1e-5),
             acceleration_noise: real(u, 1.0),
+            friction: Some(JointFriction {
+                coulomb: core::array::from_fn(|_| real(u, 0.004)),
+                viscous: core::array::from_fn(|_| real(u, 5e-4)),
+                stiction_rate: real(u, 0.01),
+            }),
         }),
         observer: additions.then(|| ObserverConfig {
             rate: Some(real(u, 40.0)),

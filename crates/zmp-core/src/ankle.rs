@@ -39,7 +39,19 @@ pub fn ankle_torque_for_point_p<T: Real>(
     delta_prime: T,
     phi1: T,
 ) -> T {
-    foot.mass * gravity * foot.com.x - phi1 * reaction.tangential - reaction.normal * delta_prime
+    let foot_moment = foot.mass * gravity * foot.com.x;
+    ankle_torque_for_point_p_with(foot_moment, reaction, delta_prime, phi1)
+}
+
+/// [`ankle_torque_for_point_p`] with the foot's own gravity moment `m_0 g x_0` (N m) given
+/// (a controller computes it once, not every tick).
+pub fn ankle_torque_for_point_p_with<T: Real>(
+    foot_moment: T,
+    reaction: GroundReaction<T>,
+    delta_prime: T,
+    phi1: T,
+) -> T {
+    foot_moment - phi1 * reaction.tangential - reaction.normal * delta_prime
 }
 
 /// The ZMP (m) that an ankle torque `tau` (N m) produces for a reaction `(F_T, F_N)`, the

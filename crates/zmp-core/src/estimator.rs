@@ -19,7 +19,13 @@
 //! q^     = q- + alpha nu,                    q_dot^ = q_dot- + (beta / dt) nu  (correct)
 //! ```
 //!
-//! What the model misses (friction, the foot's compliance, a push) is a white acceleration
+//! The torques `tau` are the ones commanded less the joints' friction, if the configuration
+//! gives it ([`JointFriction`], Coulomb and viscous per joint, at the estimated rate): the
+//! desktop leg's joints lose 2–4 mN m to dry friction, and without it in the model the rate
+//! estimate lagged the swinging knee by enough to miss `K_Psi` by ~4% of its peak with exact
+//! encoders.
+//!
+//! What the model misses (the foot's compliance, a push, friction not given) is a white acceleration
 //! error of standard deviation `sigma_a` (rad/s²); the encoder's angle error has standard
 //! deviation `sigma_q` (rad; quantisation gives `count / sqrt(12)`). For that model the
 //! Kalman gains converge to constants that depend only on the tracking index
@@ -35,7 +41,8 @@
 //! the prediction; the corrections are per joint, which is the steady-state filter exactly
 //! when the joints' errors are independent.
 //!
-//! An innovation beyond [`MAX_INNOVATION`] restarts the filter from the encoders.
+//! An innovation beyond [`MAX_INNOVATION`], or one that is not finite (a model acceleration
+//! that overflowed), restarts the filter from the encoders.
 //!
 //! `F_T` follows from the same model without differencing: `F_T = dP_x/dt =
 //! sum_i m_i x_ddot_i` at the estimate under `q_ddot`
@@ -44,6 +51,7 @@
 
 use crate::{
     Chain, ChainState, Real,
+    any::MAX_LINKS,
     dynamics::{centripetal_momentum_rate, linear_momentum_jacobian, mass_matrix_and_bias_at},
     ldl::Ldl,
     scalar::all_finite,
@@ -70,15 +78,134 @@ pub struct EstimatorConfig<T> {
     /// Standard deviation of an encoder's angle error `sigma_q`, rad. Default 1e-5 (the
     /// quantisation of a 204,800-count joint encoder, `2 pi / 204800 / sqrt(12)` = 8.9e-6).
     pub angle_noise: T,
-    /// Standard deviation of the model's acceleration error `sigma_a`, rad/s². Default 1.
+    /// Standard deviation of the model's acceleration error `sigma_a`, rad/s². Default 0.1,
+    /// which assumes the joints' friction is in the model (`friction`): without it the model
+    /// misses ~0.1 rad/s² whenever a joint moves, and ~1 suits better. (Measured on zmp-sim's
+    /// `momentum-zero` with the default sensors: the RMS error of `K_Psi` is 2.3% of its peak
+    /// at 0.1 with the friction, 11% at 0.1 and 7.1% at 1 without.)
     pub acceleration_noise: T,
+    /// The joints' friction in the model, subtracted from the torques commanded. `None`
+    /// (default): none. (zmp-sim fills in the joints' declared friction when a scenario
+    /// leaves it out; see its controller settings.)
+    pub friction: Option<JointFriction<T>>,
 }
 
 impl<T: Real> Default for EstimatorConfig<T> {
     fn default() -> Self {
         Self {
             angle_noise: T::lit(1e-5),
-            acceleration_noise: T::lit(1.0),
+            acceleration_noise: T::lit(0.1),
+            friction: None,
+        }
+    }
+}
+
+/// The friction torque each joint loses, in the estimator's model: at the joint rate
+/// `q_dot_j` (rad/s),
+///
+/// ```text
+/// tau_f,j = c_j q_dot_j / (|q_dot_j| + v_s) + b_j q_dot_j
+/// ```
+///
+/// Coulomb's `c_j sign(q_dot_j)` with its jump smoothed over `|q_dot| ~ v_s` (the model has
+/// no stick state; a joint at rest under a torque below `c_j` is left to the encoder
+/// correction), plus viscous friction. (Branch-free, one division per joint: a clamp of
+/// `q_dot / v_s` costs four compares on a Cortex-M4F, and a square root there is a library
+/// call.) Joint 0 (the ankle)
+/// first; the entries beyond the chain's joints are ignored. With the `serde` feature a list
+/// shorter than [`MAX_LINKS`] leaves the joints after it frictionless.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
+pub struct JointFriction<T> {
+    /// Coulomb friction `c_j` per joint, N m (>= 0).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array::padded"))]
+    pub coulomb: [T; MAX_LINKS],
+    /// Viscous friction `b_j` per joint, N m s/rad (>= 0).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array::padded"))]
+    pub viscous: [T; MAX_LINKS],
+    /// The rate `v_s` over which the Coulomb term rises from 0 to `c_j` (to `c_j / 2` at
+    /// `v_s`, `0.9 c_j` at `9 v_s`), rad/s (> 0).
+    /// Default [`DEFAULT_STICTION_RATE`].
+    pub stiction_rate: T,
+}
+
+/// [`JointFriction::stiction_rate`]'s default, rad/s.
+pub const DEFAULT_STICTION_RATE: f64 = 0.002;
+
+impl<T: Real> Default for JointFriction<T> {
+    fn default() -> Self {
+        Self {
+            coulomb: [T::zero(); MAX_LINKS],
+            viscous: [T::zero(); MAX_LINKS],
+            stiction_rate: T::lit(DEFAULT_STICTION_RATE),
+        }
+    }
+}
+
+impl<T: Real> JointFriction<T> {
+    /// The same coefficients in another precision (e.g. the f64 reference for an f32
+    /// controller).
+    pub fn cast<U: Real>(&self) -> JointFriction<U> {
+        let c = |x: T| U::lit(nalgebra::try_convert::<T, f64>(x).unwrap_or(f64::NAN));
+        JointFriction {
+            coulomb: self.coulomb.map(c),
+            viscous: self.viscous.map(c),
+            stiction_rate: c(self.stiction_rate),
+        }
+    }
+
+    /// Every coefficient finite and non-negative, `v_s` finite and positive.
+    pub fn is_valid(&self) -> bool {
+        let non_negative = |v: &T| v.is_finite() && *v >= T::zero();
+        self.coulomb
+            .iter()
+            .chain(self.viscous.iter())
+            .all(non_negative)
+            && self.stiction_rate.is_finite()
+            && self.stiction_rate > T::zero()
+    }
+}
+
+/// [`JointFriction`] for the `N` joints of a chain, as the tick uses it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ChainFriction<T, const N: usize> {
+    coulomb: [T; N],
+    viscous: [T; N],
+    /// `v_s`, rad/s.
+    stiction_rate: T,
+}
+
+impl<T: Real, const N: usize> ChainFriction<T, N> {
+    fn new(f: &JointFriction<T>) -> Self {
+        let pick =
+            |a: &[T; MAX_LINKS]| core::array::from_fn(|j| a.get(j).copied().unwrap_or(T::zero()));
+        Self {
+            coulomb: pick(&f.coulomb),
+            viscous: pick(&f.viscous),
+            stiction_rate: f.stiction_rate,
+        }
+    }
+
+    /// Adds `tau_f(q_dot)` (see [`JointFriction`]) to `bias`, N m.
+    fn add_to(&self, qd: &[T; N], bias: &mut SVector<T, N>) {
+        let rows = bias
+            .iter_mut()
+            .zip(qd)
+            .zip(self.coulomb.iter().zip(&self.viscous));
+        for ((b, rate), (c, v)) in rows {
+            let coulomb = *c / (rate.abs() + self.stiction_rate);
+            *b += *rate * (coulomb + *v);
         }
     }
 }
@@ -89,6 +216,7 @@ impl<T: Real> EstimatorConfig<T> {
         let positive = |v: T| v.is_finite() && v > T::zero();
         positive(self.angle_noise)
             && positive(self.acceleration_noise)
+            && self.friction.is_none_or(|f| f.is_valid())
             && self
                 .gains(dt)
                 .is_some_and(|(a, b)| a.is_finite() && b.is_finite())
@@ -134,8 +262,9 @@ pub(crate) struct JointEstimator<T, const N: usize> {
     pub(crate) estimate: Option<([T; N], [T; N])>,
     /// The factor `L D L'` of `M(q^)` (`None` if `M` is not positive definite) and
     /// `b(q^, q_dot^)` at the estimate, for the next prediction and `F_T`: factored once per
-    /// tick, solved up to twice.
+    /// tick, solved up to twice. The friction at the estimate's rate is part of `b`.
     model: (Option<Ldl<T, N>>, SVector<T, N>),
+    friction: Option<ChainFriction<T, N>>,
 }
 
 impl<T: Real, const N: usize> JointEstimator<T, N> {
@@ -147,6 +276,7 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
             beta_over_dt: beta / dt,
             estimate: None,
             model: (None, SVector::zeros()),
+            friction: config.friction.as_ref().map(ChainFriction::new),
         }
     }
 
@@ -203,17 +333,17 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
     }
 
     /// The model accelerations `M^-1 (tau - b)` (rad/s²) under the joint torques `tau`
-    /// (N m) at the stored model; `None` if `M` is not positive definite or the result is
-    /// not finite.
+    /// (N m) at the stored model; `None` if `M` is not positive definite. Not checked for
+    /// finiteness here: a non-finite acceleration makes the prediction non-finite, which
+    /// [`Self::update`] tests once (and restarts).
     pub(crate) fn accelerations(&self, tau: &[T; N]) -> Option<[T; N]> {
         self.solve(SVector::from(*tau) - self.model.1)
     }
 
-    /// `M^-1 rhs` by the stored factor; `None` without a factor or for a result that is not
-    /// finite.
+    /// `M^-1 rhs` by the stored factor; `None` without a factor. (Each caller tests what it
+    /// computes from the result for finiteness, which covers the result's.)
     fn solve(&self, rhs: SVector<T, N>) -> Option<[T; N]> {
-        let x: [T; N] = self.model.0.as_ref()?.solve(rhs).into();
-        all_finite(x).then_some(x)
+        Some(self.model.0.as_ref()?.solve(rhs).into())
     }
 
     /// `F_T` as an affine function of the ankle torque of the coming hold,
@@ -221,8 +351,9 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
     /// accelerations) with the other joints' torques `torques[1..]` (N m) held from the last
     /// hold: `f0` is `dP_x/dt` under `tau_0 = 0`, `c` the `dP_x/dt` of a unit ankle torque
     /// without bias. The tick solves it together with eq. (6), whose torque depends on `F_T`,
-    /// so that the `F_T` it uses is the one its own torque will cause. `None` if the model
-    /// gives no finite result.
+    /// so that the `F_T` it uses is the one its own torque will cause. `None` without a
+    /// factor of `M`; not tested for finiteness here (the tick tests each `F_T` it computes
+    /// from it, and falls back to zero with `OVERFLOW`).
     ///
     /// With the [`linear_momentum_jacobian`]'s x row `J_x` and the centripetal part `a0_x`
     /// ([`centripetal_momentum_rate`]), `dP_x/dt = a0_x + J_x M^-1 (tau - b)`, and
@@ -247,13 +378,18 @@ impl<T: Real, const N: usize> JointEstimator<T, N> {
         let driven = w.iter().zip(others.iter()).zip(self.model.1.iter());
         let f0 = driven.fold(centripetal, |acc, ((w, tau), b)| acc + *w * (*tau - *b));
         let c = w.first().copied().unwrap_or(T::zero());
-        all_finite([f0, c]).then_some((f0, c))
+        Some((f0, c))
     }
 
     /// Stores `M` and `b` at the estimate, from its kinematics `state` (computed with zero
-    /// accelerations), for the next tick's prediction.
-    pub(crate) fn set_model(&mut self, chain: &Chain<T, N>, state: &ChainState<T, N>) {
-        let (mass, bias) = mass_matrix_and_bias_at(chain, state);
+    /// accelerations) and its rates `qd` (rad/s, for the friction), for the next tick's
+    /// prediction: `b` holds the friction too, so `M^-1 (tau - b)` is the acceleration under
+    /// the torques commanded less the friction.
+    pub(crate) fn set_model(&mut self, chain: &Chain<T, N>, state: &ChainState<T, N>, qd: &[T; N]) {
+        let (mass, mut bias) = mass_matrix_and_bias_at(chain, state);
+        if let Some(f) = &self.friction {
+            f.add_to(qd, &mut bias);
+        }
         self.model = (Ldl::new(&mass), bias);
     }
 }
@@ -280,7 +416,7 @@ mod tests {
         let mut e = JointEstimator::new(&EstimatorConfig::default(), 1e-3);
         for (q, qd, torques) in cases {
             let state = forward_kinematics(chain, &JointState::at_rest(*q).with_rates(*qd));
-            e.set_model(chain, &state);
+            e.set_model(chain, &state, qd);
             let (f0, c) = e.tangential_model(chain, &state, torques).expect("finite");
             for tau0 in [0.0, 0.8, -1.5] {
                 let mut tau = *torques;

@@ -75,7 +75,7 @@ pub use controller::{
     MomentumController, TangentialForce, TickInput, TickOutput,
 };
 pub use cop::{Calibration, CenterOfPressure, CopReading};
-pub use estimator::EstimatorConfig;
+pub use estimator::{EstimatorConfig, JointFriction};
 pub use faults::FaultConfig;
 pub use kinematics::{BodyState, ChainState, JointState, forward_kinematics};
 pub use model::{Chain, Foot, Link, ModelError, Sole};

@@ -67,3 +67,48 @@ where
         Ok(out)
     }
 }
+
+/// `#[serde(with = "zmp_core::serde_array::padded")]` for a `[T; N]` of numbers given per
+/// joint: written as all `N` elements, read from a sequence of at most `N` (the joints
+/// beyond it take zero; a longer one is an `invalid_length` error).
+pub mod padded {
+    use super::{Deserialize, Deserializer, Error, PhantomData, SeqAccess, Visitor, fmt};
+    use crate::Real;
+
+    pub use super::serialize;
+
+    /// Reads a sequence of at most `N` elements, the rest zero.
+    pub fn deserialize<'de, D, T, const N: usize>(deserializer: D) -> Result<[T; N], D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Deserialize<'de> + Real,
+    {
+        deserializer.deserialize_seq(Padded(PhantomData))
+    }
+
+    struct Padded<T, const N: usize>(PhantomData<T>);
+
+    impl<'de, T, const N: usize> Visitor<'de> for Padded<T, N>
+    where
+        T: Deserialize<'de> + Real,
+    {
+        type Value = [T; N];
+
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "a sequence of at most {N} elements")
+        }
+
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[T; N], A::Error> {
+            let mut out = [T::zero(); N];
+            let mut len = 0;
+            while let Some(value) = seq.next_element::<T>()? {
+                match out.get_mut(len) {
+                    Some(slot) => *slot = value,
+                    None => return Err(A::Error::invalid_length(len + 1, &self)),
+                }
+                len += 1;
+            }
+            Ok(out)
+        }
+    }
+}

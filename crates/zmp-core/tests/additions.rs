@@ -13,9 +13,9 @@
 //!   inverse dynamics' `M` and `b` column by column.
 
 use zmp_core::{
-    ControllerConfig, EstimatorConfig, JointState, MomentumController, ObserverConfig,
-    PostureConfig, TangentialForce, TickInput, dynamics, estimator::steady_state_gains,
-    forward_kinematics, momentum, reference::DESKTOP_LEG,
+    ControllerConfig, EstimatorConfig, JointFriction, JointState, MomentumController,
+    ObserverConfig, PostureConfig, TangentialForce, TickInput, dynamics,
+    estimator::steady_state_gains, forward_kinematics, momentum, reference::DESKTOP_LEG,
 };
 
 const DT: f64 = 1e-3;
@@ -165,6 +165,7 @@ fn estimator_tracks_k_through_a_quantised_encoder() {
     with.estimator = Some(EstimatorConfig {
         angle_noise: 2.8e-5,
         acceleration_noise: 1.0,
+        friction: None,
     });
     with.tangential_force = TangentialForce::Model;
     let a = run(with, [0.0; 2], 3.0, true, 0.0, encoders, |_| 0.0);
@@ -187,6 +188,52 @@ fn estimator_tracks_k_through_a_quantised_encoder() {
     );
     assert!(3.0 * ka < kb, "K error {ka:e} vs {kb:e}");
     assert!(3.0 * ja < jb, "jitter {ja:e} vs {jb:e}");
+}
+
+/// The ankle's dry friction in the estimator's model: with 5 mN m of Coulomb friction in
+/// the plant and the knee swinging (so the ankle moves both ways), the estimate of `K_Psi`
+/// through a quantised encoder is at least twice as close to the truth with the friction
+/// in the model as without.
+#[test]
+fn estimator_models_the_joint_friction() {
+    let (encoders, coulomb) = (Encoders::Quantised(65536.0), 0.005);
+    let estimator = |friction: Option<JointFriction<f64>>| {
+        let mut c = config();
+        c.estimator = Some(EstimatorConfig {
+            angle_noise: 2.8e-5,
+            acceleration_noise: 0.1,
+            friction,
+        });
+        c.tangential_force = TangentialForce::Model;
+        c
+    };
+    let mut known = JointFriction::default();
+    known.coulomb[0] = coulomb;
+    let a = run(
+        estimator(Some(known)),
+        [0.0; 2],
+        3.0,
+        true,
+        coulomb,
+        encoders,
+        |_| 0.0,
+    );
+    let b = run(
+        estimator(None),
+        [0.0; 2],
+        3.0,
+        true,
+        coulomb,
+        encoders,
+        |_| 0.0,
+    );
+    let rms = |r: &Run| {
+        let late = &r.ticks[500..];
+        (late.iter().map(|t| (t.2 - t.1).powi(2)).sum::<f64>() / late.len() as f64).sqrt()
+    };
+    let (ka, kb) = (rms(&a), rms(&b));
+    eprintln!("K estimate error RMS: friction modelled {ka:.3e}, not {kb:.3e} N m s");
+    assert!(2.0 * ka < kb, "K error {ka:e} vs {kb:e}");
 }
 
 /// Started with a rate 1 rad/s off at the ankle, the estimator's rate comes within 1% of

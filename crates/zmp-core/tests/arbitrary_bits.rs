@@ -14,9 +14,9 @@ use proptest::test_runner::{Config, TestRunner};
 use std::cell::Cell;
 use zmp_core::{
     Calibration, ControllerConfig, CopReading, EstimatorConfig, FaultConfig, FilterState,
-    JointEstimate, JointState, MomentumController, ObserverConfig, PostureConfig, Real, Status,
-    TangentialForce, TickInput, TickOutput, cop::center_of_pressure, forward_kinematics, momentum,
-    reference::DESKTOP_LEG,
+    JointEstimate, JointFriction, JointState, MomentumController, ObserverConfig, PostureConfig,
+    Real, Status, TangentialForce, TickInput, TickOutput, any::MAX_LINKS, cop::center_of_pressure,
+    forward_kinematics, momentum, reference::DESKTOP_LEG,
 };
 
 /// Cases per precision (each two ticks); `PROPTEST_CASES` overrides.
@@ -101,8 +101,9 @@ struct Case {
     state: [Value; 2],
     has_previous: bool,
     /// With every addition on: posture x_ref and rate, estimator angle and acceleration
-    /// noise, observer rate (a rate of exactly `-1` stands for "not given").
-    additions: Option<[Value; 5]>,
+    /// noise, observer rate (a rate of exactly `-1` stands for "not given"), the joints'
+    /// Coulomb and viscous friction (both joints) and the stiction rate.
+    additions: Option<[Value; 8]>,
     /// The additions' state: estimate q0, q1, qd0, qd1 (if `has_previous`), observer's last
     /// K and rate, disturbance.
     addition_state: [Value; 7],
@@ -136,8 +137,11 @@ fn case() -> impl Strategy<Value = Case> {
                 setting(1e-5),
                 setting(1.0),
                 setting(40.0),
+                setting(0.004),
+                setting(0.0005),
+                setting(0.01),
             )
-                .prop_map(|a| [a.0, a.1, a.2, a.3, a.4]),
+                .prop_map(|a| [a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7]),
         ),
         (
             prop::array::uniform4(value(0.0, 1.0)),
@@ -195,6 +199,11 @@ fn controller<T: Real>(case: &Case) -> Option<MomentumController<T, 2>> {
                 estimator: Some(EstimatorConfig {
                     angle_noise: a[2],
                     acceleration_noise: a[3],
+                    friction: Some(JointFriction {
+                        coulomb: [a[5]; MAX_LINKS],
+                        viscous: [a[6]; MAX_LINKS],
+                        stiction_rate: a[7],
+                    }),
                 }),
                 observer: Some(ObserverConfig { rate: Some(a[4]) }),
                 fault_detection: Some(FaultConfig::default()),

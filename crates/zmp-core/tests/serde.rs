@@ -238,9 +238,41 @@ fn additions_are_tables_with_defaults() {
     .unwrap();
     assert_eq!(s.posture, Some(zmp_core::PostureConfig::default()));
     assert_eq!(s.estimator.unwrap().angle_noise, 2e-5);
-    assert_eq!(s.estimator.unwrap().acceleration_noise, 1.0);
+    assert_eq!(
+        s.estimator.unwrap().acceleration_noise,
+        zmp_core::EstimatorConfig::<f64>::default().acceleration_noise
+    );
+    assert_eq!(s.estimator.unwrap().friction, None);
     assert_eq!(s.observer, None);
     assert_eq!(s.tangential_force, TangentialForce::Model);
     assert!(toml::from_str::<ControllerSettings<f64>>("[observer]\nrat = 3.0\n").is_err());
     assert!(from_str::<TangentialForce<f64>>(r#"{"kind": "model", "cutoff": 3.0}"#).is_err());
+}
+
+/// The estimator's joint friction: per-joint lists of at most `MAX_LINKS` (the joints after a
+/// shorter one frictionless), the stiction rate at its default when left out; a longer list
+/// or an unknown key is an error; the table survives a round trip.
+#[test]
+fn joint_friction_lists_are_padded_per_joint() {
+    let s: ControllerSettings<f64> =
+        toml::from_str("[estimator.friction]\ncoulomb = [0.004, 0.002]\nviscous = [5e-4]\n")
+            .unwrap();
+    let f = s.estimator.unwrap().friction.unwrap();
+    assert_eq!(f.coulomb, [0.004, 0.002, 0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(f.viscous, [5e-4, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(
+        f.stiction_rate,
+        zmp_core::JointFriction::<f64>::default().stiction_rate
+    );
+    let back: ControllerSettings<f64> = toml::from_str(&toml::to_string(&s).unwrap()).unwrap();
+    assert_eq!(back, s);
+    let long = "[estimator.friction]\ncoulomb = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]\n";
+    let err = toml::from_str::<ControllerSettings<f64>>(long)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("at most 6"), "{err}");
+    assert!(
+        toml::from_str::<ControllerSettings<f64>>("[estimator.friction]\ncolomb = [1.0]\n")
+            .is_err()
+    );
 }

@@ -55,8 +55,8 @@ use core::ffi::{CStr, c_char};
 use zmp_core::any::{AnyChain, AnyController, MAX_LINKS};
 use zmp_core::{
     Calibration, Chain, ConfigError, ControllerConfig, EstimatorConfig, FaultConfig, FilterState,
-    Foot, JointEstimate, Link, ModelError, ObserverConfig, PostureConfig, Sagittal, Sole,
-    SolePoint, Status, TangentialForce, TickOutput,
+    Foot, JointEstimate, JointFriction, Link, ModelError, ObserverConfig, PostureConfig, Sagittal,
+    Sole, SolePoint, Status, TangentialForce, TickOutput,
 };
 
 /// The most links above the foot a model may have (the chain's joints; joint 0 is the ankle).
@@ -774,6 +774,15 @@ pub struct zmp_estimator {
     pub angle_noise: f32,
     /// Standard deviation `sigma_a` of the model's acceleration error, rad/s².
     pub acceleration_noise: f32,
+    /// Non-zero: the joints' friction below is in the model (zmp-core's `JointFriction`).
+    pub has_friction: u32,
+    /// Coulomb friction per joint, N m (>= 0), joint 0 (the ankle) first; the entries
+    /// beyond the chain's joints are ignored.
+    pub coulomb: [f32; ZMP_MAX_LINKS],
+    /// Viscous friction per joint, N m s/rad (>= 0).
+    pub viscous: [f32; ZMP_MAX_LINKS],
+    /// The rate over which the Coulomb term ramps from 0 to its value, rad/s (> 0).
+    pub stiction_rate: f32,
 }
 
 /// The disturbance observer on the momentum balance `dK/dt = G - F_N delta' + d`: the
@@ -882,7 +891,13 @@ impl zmp_config {
         let EstimatorConfig {
             angle_noise,
             acceleration_noise,
+            friction,
         } = estimator.unwrap_or_default();
+        let JointFriction {
+            coulomb,
+            viscous,
+            stiction_rate,
+        } = friction.unwrap_or_default();
         let ObserverConfig { rate: o_rate } = observer.unwrap_or_default();
         let FaultConfig {
             cell_tolerance,
@@ -915,6 +930,10 @@ impl zmp_config {
                 enabled: flag(estimator.is_some()),
                 angle_noise,
                 acceleration_noise,
+                has_friction: flag(friction.is_some()),
+                coulomb,
+                viscous,
+                stiction_rate,
             },
             observer: zmp_observer {
                 enabled: flag(observer.is_some()),
@@ -969,6 +988,11 @@ impl zmp_config {
             estimator: on(e.enabled).then_some(EstimatorConfig {
                 angle_noise: e.angle_noise,
                 acceleration_noise: e.acceleration_noise,
+                friction: on(e.has_friction).then_some(JointFriction {
+                    coulomb: e.coulomb,
+                    viscous: e.viscous,
+                    stiction_rate: e.stiction_rate,
+                }),
             }),
             observer: on(o.enabled).then_some(ObserverConfig {
                 rate: on(o.has_rate).then_some(o.rate),
@@ -1154,10 +1178,10 @@ impl zmp_output {
 // The controller
 // ---------------------------------------------------------------------------------------
 
-/// 64-bit words of `zmp_controller`: the Rust controller for six links with its tag is 1,112
-/// bytes (every addition's state and the fault detector's included), rounded up to 1,152 so
+/// 64-bit words of `zmp_controller`: the Rust controller for six links with its tag is 1,244
+/// bytes (every addition's state and the fault detector's included), rounded up to 1,280 so
 /// that a few more bytes of state in zmp-core need no change of this ABI.
-pub const ZMP_CONTROLLER_WORDS: usize = 144;
+pub const ZMP_CONTROLLER_WORDS: usize = 160;
 /// Size of a `zmp_controller`, bytes.
 pub const ZMP_CONTROLLER_SIZE: usize = ZMP_CONTROLLER_WORDS * 8;
 /// Alignment of a `zmp_controller`, bytes.

@@ -259,7 +259,8 @@ impl StepResult {
 ///   finite), 4 each: the corner cells' f_k = gain_k (raw_k - offset_k);
 /// - the additions to the paper's law, each a dict (`{}` for its defaults) or None (off):
 ///   posture (`x_ref` m, `rate` 1/s: K_ref from the lean), estimator (`angle_noise` rad,
-///   `acceleration_noise` rad/s²: the joint state from the dynamics, which then needs the
+///   `acceleration_noise` rad/s², `friction` {`coulomb` N m, `viscous` N m s/rad per joint,
+///   `stiction_rate` rad/s} or None: the joint state from the dynamics, which then needs the
 ///   `torques` of `step`/`run`), observer (`rate` 1/s: the disturbance observer);
 ///   tangential_force="model" takes F_T from the estimator's dynamics;
 /// - fault_detection: True (the default thresholds), False/None (off) or a dict of

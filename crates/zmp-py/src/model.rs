@@ -153,7 +153,8 @@ pub fn load_model(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Bound<'_
 
 /// The simulator's default configuration (zmp-sim's `SimConfig::default()`, the `[sim]`
 /// table of a scenario with every key at its default) as a dict: e.g. `dt` (s), `substeps`,
-/// `gravity` (m/s²), `ground` (`friction`, `corner_radius` (m)), `sensors`, `controller`.
+/// `gravity` (m/s²), `ground` (`friction`, `corner_radius` (m), `contact_frequency` (Hz),
+/// `contact_damping_ratio`), `sensors`, `controller`.
 #[pyfunction]
 pub fn sim_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     errors::guard(|| {

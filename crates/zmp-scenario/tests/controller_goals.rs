@@ -2,13 +2,16 @@
 //! scenarios (the same scenario and seed with and without them), each figure printed:
 //!
 //! 1. `long-stand` (600 s, default sensors, knee swinging, a tap every 30 s) does not fall
-//!    with the posture loop, estimator and observer, and falls with the paper's law alone.
-//! 2. On `momentum-zero` with the default (noisy) sensors, the estimator brings the ankle
-//!    torque's tick-to-tick jitter within 4x that of exact sensors (it is ~44x with the
-//!    differenced encoders), and the RMS ZMP tracking error below the paper law's 0.87 mm.
-//! 3. With exact sensors and no friction, a `K_ref` step settles within 0.7% of the step
-//!    for k = 5, 10, 20 /s with the observer (1–7% with the paper's law), the fitted rate
-//!    within 7% of k.
+//!    with the posture loop, estimator and observer. On a soft foot (rapier's default
+//!    contact softness, under which the foot creeps and tilts) the paper's law alone falls
+//!    and the additions still stand.
+//! 2. On `momentum-zero` with the default (noisy) sensors, the estimator (with the joints'
+//!    declared friction in its model) brings the ankle torque's tick-to-tick jitter within 3x
+//!    that of exact sensors (it is ~40x with the differenced encoders), the RMS error of its
+//!    `K_Psi` within 5% of the peak `|K|`, and the RMS ZMP tracking error below the paper
+//!    law's.
+//! 3. With exact sensors and no friction, a `K_ref` step settles within 0.5% of the step
+//!    for k = 5, 10, 20 /s with the observer, the fitted rate within 5% of k.
 //! 4. `momentum-step` (ankle Coulomb friction 5 mN m, k = 10 /s, default sensors) ends within
 //!    5e-5 N m s of `K_ref` with the additions (10x below friction / k), the fitted rate within
 //!    10% of k and an overshoot under 5% of the step.
@@ -37,21 +40,39 @@ fn estimator_only(s: &mut ControllerSettings<f64>) {
     s.tangential_force = TangentialForce::Model;
 }
 
+/// rapier's own contact softness for a contact with a fixed body (60 Hz, damping ratio 10):
+/// the soft foot the default `[sim.ground]` replaced.
+fn soft_foot(l: &mut Loaded) {
+    let ground = &mut l.scenario.sim.ground;
+    (ground.contact_frequency, ground.contact_damping_ratio) = (60.0, 10.0);
+}
+
 #[test]
-fn long_stand_stands_with_the_additions_and_falls_without() {
+fn long_stand_stands_with_the_additions_and_falls_without_on_a_soft_foot() {
     let with = run_with("long-stand", |_| {});
-    let without = run_with("long-stand", |l| paper(&mut l.scenario.sim.controller));
-    let (a, b) = (&with.summary, &without.summary);
+    let soft_with = run_with("long-stand", soft_foot);
+    let soft_without = run_with("long-stand", |l| {
+        soft_foot(l);
+        paper(&mut l.scenario.sim.controller);
+    });
+    let (a, s, b) = (&with.summary, &soft_with.summary, &soft_without.summary);
     eprintln!(
         "long-stand: with the additions fell {:?}, taps survived {} of {}, max |K - K_ref| \
-         {:.3e}; paper's law fell at {:?} s",
-        a.fall_time, a.taps_survived, a.taps, a.max_abs_k_error, b.fall_time
+         {:.3e}; on a soft foot fell {:?} ({} taps), the paper's law fell at {:?} s",
+        a.fall_time,
+        a.taps_survived,
+        a.taps,
+        a.max_abs_k_error,
+        s.fall_time,
+        s.taps_survived,
+        b.fall_time
     );
     assert!(!a.fell, "fell at {:?}", a.fall_time);
     assert_eq!(a.taps_survived, 19);
+    assert!(!s.fell, "fell on the soft foot at {:?}", s.fall_time);
     assert!(
         b.fell,
-        "the paper's law alone was expected to creep and fall"
+        "the paper's law alone was expected to creep and fall on the soft foot"
     );
 }
 
@@ -88,7 +109,8 @@ fn estimator_removes_the_encoder_chatter() {
         jitter(&est)
     );
     assert!(zmp(&est) < zmp(&noisy), "ZMP error {:e}", zmp(&est));
-    assert!(k(&est) < k(&noisy), "K estimate {:e}", k(&est));
+    assert!(k(&est) <= 0.05, "K estimate {:e}", k(&est));
+    assert!(k(&est) < k(&noisy) / 5.0, "K estimate {:e}", k(&est));
 }
 
 #[test]
@@ -117,9 +139,9 @@ fn observer_leaves_no_steady_offset_with_exact_sensors() {
             rate(&a) * 1e2,
             rate(&b) * 1e2
         );
-        assert!(off(&a).abs() < 0.007, "k = {gain}: offset {}", off(&a));
+        assert!(off(&a).abs() <= 0.005, "k = {gain}: offset {}", off(&a));
         assert!(off(&a).abs() < off(&b).abs() / 2.0, "k = {gain}");
-        assert!(rate(&a).abs() < 0.07, "k = {gain}: rate {}", rate(&a));
+        assert!(rate(&a).abs() <= 0.05, "k = {gain}: rate {}", rate(&a));
     }
 }
 

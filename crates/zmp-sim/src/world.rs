@@ -61,6 +61,10 @@ impl World {
         pw.gravity = Vector::new(0.0, 0.0, -config.gravity);
         pw.integration_parameters.dt = config.dt;
         pw.integration_parameters.num_solver_iterations = config.substeps;
+        // The corners touch the fixed ground: rapier's softness for contacts with a fixed body.
+        let softness = &mut pw.integration_parameters.static_contact_softness;
+        softness.natural_frequency = config.ground.contact_frequency;
+        softness.damping_ratio = config.ground.contact_damping_ratio;
 
         let ground_body =
             pw.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)));

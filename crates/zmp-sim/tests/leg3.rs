@@ -79,8 +79,14 @@ fn it_stands_with_nothing_but_a_model_and_a_duration() {
 }
 
 fn swinging(duration: f64) -> Vec<Sample> {
+    swinging_on(duration, |_| {})
+}
+
+/// [`swinging`] with the ground changed by `ground`.
+fn swinging_on(duration: f64, ground: impl Fn(&mut zmp_sim::GroundConfig)) -> Vec<Sample> {
     let mut config = leg3();
     config.duration = duration;
+    ground(&mut config.ground);
     config.sensors = common::ideal_sensors();
     config.joint_mut("knee").servo.reference = Some(sine(0.3, 1.0, 0.0));
     config.joint_mut("hip").servo.reference = Some(sine(-0.3, 0.7, 0.5));
@@ -118,10 +124,61 @@ fn knee_and_hip_swinging_true_cop_matches_zmp_from_motion() {
     }
 }
 
-/// zmp-core's K estimate from ideal encoders against the true K of the free-foot physics.
+/// zmp-core's K estimate from ideal encoders against the true K of the free-foot physics, on
+/// the default ground and on rapier's soft contact (60 Hz, damping ratio 10), where the foot
+/// rocks enough on its contacts to make most of the gap.
 #[test]
 fn with_ideal_encoders_the_k_estimate_is_the_true_k() {
-    let samples = swinging(1.5);
+    let soft = k_gaps(&swinging_on(1.5, |g| {
+        (g.contact_frequency, g.contact_damping_ratio) = (60.0, 10.0);
+    }));
+    let stiff = k_gaps(&swinging(1.5));
+    for (name, g) in [("soft", &soft), ("default", &stiff)] {
+        println!(
+            "leg3 K on the {name} ground (max over 0.2..1.5 s, |K| up to {:.2e} N m s): estimate vs zmp-core on the true joints {:.2e}, estimate vs true {:.2e}, with the foot's rocking (up to {:.2e} rad/s) added {:.2e}",
+            g.scale, g.est_vs_zmp_core, g.est_vs_true, g.foot_rate_max, g.rocking_vs_true
+        );
+        assert!(g.scale > 1e-4, "the swing must move K ({})", g.scale);
+        // With ideal encoders the controller's K is zmp-core's K_Psi of the true joint states.
+        assert!(
+            g.est_vs_zmp_core < 1e-12,
+            "estimate off by {} N m s",
+            g.est_vs_zmp_core
+        );
+        assert!(
+            g.est_vs_true < 0.4 * g.scale,
+            "K estimate vs true {} N m s",
+            g.est_vs_true
+        );
+    }
+    // The true K differs from the fixed-foot K by the foot's rocking on its contacts, which
+    // zmp-core assumes away: on the soft ground adding it to the ankle removes most of the
+    // gap (the rest is the foot's own momentum and translation), and the stiffer default
+    // ground leaves less of it.
+    assert!(
+        soft.rocking_vs_true < 0.2 * soft.est_vs_true,
+        "the foot's rocking does not explain the K gap ({} vs {})",
+        soft.rocking_vs_true,
+        soft.est_vs_true
+    );
+    assert!(
+        stiff.est_vs_true < soft.est_vs_true,
+        "the default ground's gap {} vs the soft one's {}",
+        stiff.est_vs_true,
+        soft.est_vs_true
+    );
+}
+
+/// The gaps between zmp-core's `K` and the true one over a swing (see the test above), N m s.
+struct KGaps {
+    est_vs_zmp_core: f64,
+    est_vs_true: f64,
+    rocking_vs_true: f64,
+    scale: f64,
+    foot_rate_max: f64,
+}
+
+fn k_gaps(samples: &[Sample]) -> KGaps {
     let model = RobotModel::load(common::models().join("leg3.urdf")).unwrap();
     let AnyChain::N3(chain) = model.any_chain(9.81).unwrap() else {
         panic!("three links")
@@ -158,24 +215,11 @@ fn with_ideal_encoders_the_k_estimate_is_the_true_k() {
         rocking_vs_true = rocking_vs_true.max((rocking - s.momentum_true).abs());
         scale = scale.max(s.momentum_true.abs());
     }
-    println!(
-        "leg3 K (max over 0.2..1.5 s, |K| up to {scale:.2e} N m s): estimate vs zmp-core on the true joints {est_vs_zmp_core:.2e}, estimate vs true {est_vs_true:.2e}, with the foot's rocking (up to {foot_rate_max:.2e} rad/s) added {rocking_vs_true:.2e}"
-    );
-    assert!(scale > 1e-4, "the swing must move K ({scale})");
-    // With ideal encoders the controller's K is zmp-core's K_Psi of the true joint states.
-    assert!(
-        est_vs_zmp_core < 1e-12,
-        "estimate off by {est_vs_zmp_core} N m s"
-    );
-    // The true K differs from the fixed-foot K by the foot's rocking on its contacts
-    // (~1e-4 rad, ~2e-3 rad/s), which zmp-core assumes away: adding it to the ankle removes
-    // most of the gap (the rest is the foot's own momentum and translation).
-    assert!(
-        rocking_vs_true < 0.2 * est_vs_true,
-        "the foot's rocking does not explain the K gap ({rocking_vs_true} vs {est_vs_true})"
-    );
-    assert!(
-        est_vs_true < 0.4 * scale,
-        "K estimate vs true {est_vs_true} N m s"
-    );
+    KGaps {
+        est_vs_zmp_core,
+        est_vs_true,
+        rocking_vs_true,
+        scale,
+        foot_rate_max,
+    }
 }

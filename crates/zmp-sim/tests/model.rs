@@ -2,7 +2,7 @@
 
 mod common;
 
-use zmp_core::reference::DESKTOP_LEG;
+use zmp_core::reference::{DESKTOP_LEG, DESKTOP_LEG_FRICTION};
 use zmp_sim::{RobotModel, SimError};
 
 fn close(a: f64, b: f64) -> bool {
@@ -38,6 +38,18 @@ fn leg_urdf_is_the_desktop_leg() {
     }
     assert_eq!(model.joints[0].name, "ankle");
     assert_eq!(model.joints[1].name, "knee");
+    for (j, joint) in model.joints.iter().enumerate() {
+        assert!(
+            close(joint.friction, DESKTOP_LEG_FRICTION.coulomb[j]),
+            "{}",
+            joint.name
+        );
+        assert!(
+            close(joint.damping, DESKTOP_LEG_FRICTION.viscous[j]),
+            "{}",
+            joint.name
+        );
+    }
     for p in ["A", "B", "C"] {
         let point = model.point(p).unwrap();
         assert_eq!(point.body, 2, "point {p} is on the upper link");

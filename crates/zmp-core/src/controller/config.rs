@@ -247,6 +247,15 @@ impl<T: Real> ControllerConfig<T> {
         }
     }
 
+    /// The same configuration with `friction` in the estimator's model (no change if the
+    /// estimator is off).
+    pub fn with_friction(mut self, friction: crate::JointFriction<T>) -> Self {
+        if let Some(e) = self.estimator.as_mut() {
+            e.friction = Some(friction);
+        }
+        self
+    }
+
     fn for_chain_paper_law<const N: usize>(chain: &Chain<T, N>) -> Self {
         ControllerSettings::default().resolve(
             &chain.foot,

@@ -75,7 +75,7 @@ use tangential::TangentialEstimate;
 
 use crate::{
     CenterOfPressure, Chain, CopReading, JointState, Real, Status,
-    ankle::ankle_torque_for_point_p,
+    ankle::ankle_torque_for_point_p_with,
     cop::calibrated_center_of_pressure,
     estimator::JointEstimator,
     faults::FaultDetector,
@@ -175,6 +175,10 @@ struct Derived<T> {
     total_mass: T,
     /// The posture loop's rate `lambda` for the gain in force, 1/s (0 without the loop).
     posture_rate: T,
+    /// `g dt / 2`, m/s: the drift of gravity's moment over half a hold is this times `P_x`.
+    half_hold_gravity: T,
+    /// `phi1 - h`, m: the depth of `Psi` below the sole, which `F_T` acts over.
+    psi_below_sole: T,
 }
 
 impl<T: Real> Derived<T> {
@@ -190,6 +194,8 @@ impl<T: Real> Derived<T> {
             posture_rate: config
                 .posture
                 .map_or(T::zero(), |p| p.rate_for(config.gain)),
+            half_hold_gravity: chain.gravity * config.dt * T::lit(0.5),
+            psi_below_sole: config.phi1 - chain.foot.ankle_height,
         }
     }
 }
@@ -334,7 +340,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             let kinematics =
                 forward_kinematics(&self.chain, &JointState::at_rest(q).with_rates(qd));
             e.estimate = Some((q, qd));
-            e.set_model(&self.chain, &kinematics);
+            e.set_model(&self.chain, &kinematics, &qd);
         }
         if let Some((o, _)) = self.observer.as_mut() {
             o.previous = state.observer_previous;
@@ -388,7 +394,6 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let mut status = Status::OK;
         let chain = &self.chain;
         let cfg = &self.config;
-        let g = chain.gravity;
 
         let joints_ok = finite_all(&input.q) && finite_all(&input.qd);
         if !joints_ok {
@@ -495,7 +500,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         // `F_T = f0 + c tau_0` from the model (TangentialForce::Model).
         let mut model_tangential = None;
         if let Some(e) = self.estimator.as_mut() {
-            e.set_model(chain, &state);
+            e.set_model(chain, &state, &qd);
             if cfg.tangential_force == TangentialForce::Model {
                 let held = torques.copied().unwrap_or([T::zero(); N]);
                 model_tangential = e
@@ -573,7 +578,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         // The torque is held for one tick while the body moves on and gravity's moment
         // drifts at dG/dt = g P_x. The law uses its mean over the hold, G + g P_x dt / 2;
         // with G alone the loop settles off K_ref by about g dt / (2 z_com) K_ref.
-        let gravity_hold = gravity + g * momentum_x * cfg.dt * T::lit(0.5);
+        let gravity_hold = gravity + momentum_x * self.derived.half_hold_gravity;
         let delta_law =
             (gravity_hold + disturbance + cfg.gain * (momentum - momentum_reference)) / normal;
         let tangential = match model_tangential {
@@ -588,8 +593,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             None => tangential_out,
         };
         let reaction = GroundReaction { tangential, normal };
-        let h = chain.foot.ankle_height;
-        let shift = (cfg.phi1 - h) * tangential / normal;
+        let shift = self.derived.psi_below_sole * tangential / normal;
         let (lo, hi) = self.derived.zmp_range;
         let zmp_law = delta_law + shift;
         let zmp = zmp_law.clamp(lo, hi);
@@ -597,7 +601,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             status.insert(Status::CLAMPED);
         }
         let delta = zmp - shift;
-        let raw_torque = ankle_torque_for_point_p(&chain.foot, g, reaction, delta, cfg.phi1);
+        let raw_torque = ankle_torque_for_point_p_with(foot_moment, reaction, delta, cfg.phi1);
         let torque = raw_torque.clamp(-cfg.torque_limit, cfg.torque_limit);
         if torque != raw_torque {
             status.insert(Status::SATURATED);

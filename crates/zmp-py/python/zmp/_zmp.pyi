@@ -451,7 +451,8 @@ def load_model(path: Union[str, "os.PathLike[str]"]) -> dict[str, Any]:
 def sim_defaults() -> dict[str, Any]:
     """The simulator's default configuration (a scenario's ``[sim]`` table with every key at
     its default): ``dt`` s, ``substeps``, ``gravity`` m/s^2, ``ground`` (``friction``,
-    ``corner_radius`` m), ``sensors``, ``controller``, ..."""
+    ``corner_radius`` m, ``contact_frequency`` Hz,
+    ``contact_damping_ratio``), ``sensors``, ``controller``, ..."""
     ...
 
 # Sweeps (``zmp.sweep`` in ``zmp/_sweep.py`` calls these). A point is a plain dict (it

@@ -114,12 +114,22 @@ class PostureConfig(TypedDict, total=False):
     rate: Optional[float]
 
 
+class JointFriction(TypedDict, total=False):
+    """The joints' friction in the estimator's model: ``coulomb`` N m and ``viscous``
+    N m s/rad per joint (ankle first; at most six, the rest 0), ``stiction_rate`` rad/s."""
+
+    coulomb: List[float]
+    viscous: List[float]
+    stiction_rate: float
+
+
 class EstimatorConfig(TypedDict, total=False):
     """The joint-state estimator (``estimator=``): ``angle_noise`` rad,
-    ``acceleration_noise`` rad/s²."""
+    ``acceleration_noise`` rad/s², ``friction`` (None: no friction in the model)."""
 
     angle_noise: float
     acceleration_noise: float
+    friction: Optional[JointFriction]
 
 
 class ObserverConfig(TypedDict, total=False):

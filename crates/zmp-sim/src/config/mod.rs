@@ -148,6 +148,11 @@ impl SimConfig {
         positive("gravity", self.gravity)?;
         non_negative("ground.friction", self.ground.friction)?;
         positive("ground.corner_radius", self.ground.corner_radius)?;
+        positive("ground.contact_frequency", self.ground.contact_frequency)?;
+        positive(
+            "ground.contact_damping_ratio",
+            self.ground.contact_damping_ratio,
+        )?;
         for (name, joint) in &self.joints {
             let name = format!("joints.{name}");
             if !joint.initial.is_finite() {

@@ -107,6 +107,16 @@ pub struct GroundConfig {
     /// Radius of the ball collider at each corner, m (its bottom is on the sole plane).
     /// Default 0.002.
     pub corner_radius: f64,
+    /// The corner contacts' stiffness, as rapier's contact softness for a contact with a fixed
+    /// body: the natural frequency of the penetration's spring-damper, Hz. With rapier's
+    /// default (60 Hz at damping ratio 10, a creep with a time constant of
+    /// `2 zeta / omega` = 53 ms) the desktop leg's foot tilted by 2.8 mrad per N m of ankle
+    /// torque, and a toe corner sank 0.17 mm below the heel under 0.4 N m: far softer than a
+    /// rigid sole on load cells, and the cause of the steady offsets of issue 11 (see
+    /// docs/CONVENTIONS.md, "The foot's compliance"). Default 200.
+    pub contact_frequency: f64,
+    /// The damping ratio of the corner contacts' spring-damper (1: critical). Default 1.
+    pub contact_damping_ratio: f64,
 }
 
 impl Default for GroundConfig {
@@ -114,6 +124,8 @@ impl Default for GroundConfig {
         Self {
             friction: 0.8,
             corner_radius: 0.002,
+            contact_frequency: 200.0,
+            contact_damping_ratio: 1.0,
         }
     }
 }

@@ -187,7 +187,21 @@ impl Simulation {
             Calibration::identity()
         };
         // phi1 defaults to the ankle height, the torque limit to the ankle motor's.
-        let controller_config = c.resolve(chain.foot(), dt, calibration, motors[0].torque_limit());
+        let mut controller_config =
+            c.resolve(chain.foot(), dt, calibration, motors[0].torque_limit());
+        // The estimator's model knows the joints' friction as declared (the URDF's
+        // <dynamics friction damping>, or [sim.joints.<name>] coulomb / viscous) unless the
+        // scenario gives its own.
+        if let Some(e) = controller_config.estimator.as_mut() {
+            e.friction.get_or_insert_with(|| {
+                let mut f = zmp_core::JointFriction::default();
+                let slots = f.coulomb.iter_mut().zip(f.viscous.iter_mut());
+                for ((c, v), p) in slots.zip(&physics) {
+                    (*c, *v) = (p.coulomb, p.viscous);
+                }
+                f
+            });
+        }
         let phi1 = controller_config.phi1;
         let controller =
             AnyController::new(chain, controller_config).map_err(SimError::Controller)?;
