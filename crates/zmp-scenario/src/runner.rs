@@ -15,7 +15,7 @@ use zmp_sim::{DEFAULT_MAX_STEPS, Event, Sample};
 
 use crate::error::Result;
 use crate::expect::Verdict;
-use crate::log::Log;
+use crate::log::{Encoding, Log};
 use zmp_sim::ResolvedModel;
 
 use crate::scenario::Loaded;
@@ -28,6 +28,8 @@ pub struct Options<'a> {
     pub seed: Option<u64>,
     /// Writes the MCAP log there.
     pub mcap: Option<&'a Path>,
+    /// Replaces the scenario's `[output] encoding` of the log.
+    pub encoding: Option<Encoding>,
     /// The most physics steps (ticks × substeps) the run may take; a longer run is a
     /// configuration error before anything runs. Default [`DEFAULT_MAX_STEPS`].
     pub max_steps: u64,
@@ -38,6 +40,7 @@ impl Default for Options<'_> {
         Self {
             seed: None,
             mcap: None,
+            encoding: None,
             max_steps: DEFAULT_MAX_STEPS,
         }
     }
@@ -197,7 +200,8 @@ fn metadata(
 }
 
 /// Runs `loaded` (its seed replaced by `options.seed` if given), writing the log to
-/// `options.mcap` if given. The observer may stop the run; the log is finished either way.
+/// `options.mcap` if given, in `options.encoding` or else the scenario's `[output]
+/// encoding`. The observer may stop the run; the log is finished either way.
 /// A run of no tick or of more than `options.max_steps` physics steps is refused as a
 /// configuration error naming the key.
 pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) -> Result<Outcome> {
@@ -216,6 +220,9 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
             sim.config(),
             &loaded.text,
             metadata.clone(),
+            options
+                .encoding
+                .unwrap_or(loaded.scenario.output.encoding),
         )?),
         None => None,
     };

@@ -1,5 +1,5 @@
-//! Scenario files: a `[scenario]` header, optional `[expect]`ations and the `[sim]`
-//! configuration of zmp-sim, parsed strictly: unknown keys are errors, and every error names
+//! Scenario files: a `[scenario]` header, optional `[expect]`ations, the `[sim]`
+//! configuration of zmp-sim and the `[output]` options of the log, parsed strictly: unknown keys are errors, and every error names
 //! the line, column and key, taken from the TOML parser's spans.
 
 use std::path::{Path, PathBuf};
@@ -12,6 +12,7 @@ use crate::assets::{self, BUILTIN_PREFIX};
 use crate::error::{Error, Location, Result};
 use crate::expect::Expectations;
 use crate::figures::{self, Figure};
+use crate::log::Encoding;
 
 /// The `[scenario]` header.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -29,6 +30,22 @@ pub struct Header {
     pub figures: Option<Vec<Figure>>,
 }
 
+/// The `[output]` table: how the run's log is written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// The encoding of the log's messages: `"json"` (the default) or `"protobuf"` (see
+    /// [`crate::log::encoding`]); `zmp run --encoding` replaces it.
+    #[serde(default)]
+    pub encoding: Encoding,
+}
+
+impl Output {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// A whole scenario document.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -41,6 +58,9 @@ pub struct Scenario {
     /// The simulation.
     #[serde(default)]
     pub sim: SimConfig,
+    /// How the log is written (absent: the defaults).
+    #[serde(default, skip_serializing_if = "Output::is_default")]
+    pub output: Output,
 }
 
 /// A scenario with where it came from.

@@ -39,6 +39,10 @@ pub const MARKERS_TOPIC: &str = "/markers";
 pub const ROBOT_DESCRIPTION_TOPIC: &str = "/robot_description";
 /// The schema name Foxglove's URDF layer accepts on a topic (a ROS 2 string: `{"data": ..}`).
 pub const ROBOT_DESCRIPTION_SCHEMA: &str = "std_msgs/msg/String";
+/// The protobuf message of `/robot_description` (ROS 2's `std_msgs/msg/String` as a protobuf
+/// package and name: Foxglove publishes no `.proto` for it, so its descriptor is derived from
+/// [`robot_description_schema`]).
+pub const ROBOT_DESCRIPTION_MESSAGE: &str = "std_msgs.msg.String";
 
 /// The JSON schema of `/robot_description` (`std_msgs/msg/String`: one string field `data`).
 pub fn robot_description_schema() -> String {

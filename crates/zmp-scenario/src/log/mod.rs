@@ -1,4 +1,5 @@
-//! The MCAP log: JSON messages with JSON schemas on one channel per topic of zmp-sim's signal
+//! The MCAP log: JSON messages with JSON schemas (or protobuf messages with protobuf
+//! descriptors, see [`encoding`]) on one channel per topic of zmp-sim's signal
 //! table ([`zmp_sim::signals`]: the channels, schemas and messages all derive from it; this
 //! module lists no field), `log_time` = simulation time, the controller status as named
 //! flags, the channels Foxglove knows by their official schemas ([`foxglove`]: `/tf`,
@@ -22,12 +23,19 @@ use zmp_core::Status;
 use zmp_sim::{Event, Sample, SimConfig, signals};
 
 mod chunk;
+pub mod decode;
+pub mod encoding;
 pub mod foxglove;
 mod markers;
+pub mod proto;
 pub mod read;
 mod series;
 pub use markers::{Markers, PERIOD as MARKER_PERIOD, REACTION_SCALE, SOLE_TOPIC, TAP_SCALE};
 pub use series::Series;
+
+use encoding::{Proto, channel_schema};
+pub use encoding::Encoding;
+use prost_reflect::MessageDescriptor;
 
 use crate::error::{Error, Result};
 use zmp_sim::ResolvedModel;
@@ -71,6 +79,48 @@ pub(crate) fn mcap_error(path: &Path, e: mcap::McapError) -> Error {
     }
 }
 
+/// Adds the log's channels, each with its schema in the log's encoding.
+struct Adder<'a> {
+    w: &'a mut mcap::Writer<File>,
+    encoding: Encoding,
+    /// The protobuf message of each channel added (protobuf only).
+    encoders: BTreeMap<u16, MessageDescriptor>,
+    path: &'a Path,
+}
+
+impl Adder<'_> {
+    /// Adds `topic`, whose JSON form is the JSON Schema `json_text` named `json_name` and
+    /// whose protobuf form is `proto`; its channel id.
+    fn channel(
+        &mut self,
+        topic: &str,
+        json_name: &str,
+        json_text: &str,
+        proto: Proto<'_>,
+    ) -> Result<u16> {
+        let path = self.path;
+        let schema = channel_schema(self.encoding, json_name, json_text, proto).map_err(|e| {
+            Error::Log {
+                path: path.to_path_buf(),
+                message: format!("channel `{topic}`: {e}"),
+            }
+        })?;
+        let err = |e| mcap_error(path, e);
+        let id = self
+            .w
+            .add_schema(&schema.name, self.encoding.schema_encoding(), &schema.data)
+            .map_err(err)?;
+        let channel = self
+            .w
+            .add_channel(id, topic, self.encoding.name(), &BTreeMap::new())
+            .map_err(err)?;
+        if let Some(message) = schema.descriptor {
+            self.encoders.insert(channel, message);
+        }
+        Ok(channel)
+    }
+}
+
 fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
@@ -80,6 +130,8 @@ pub struct Log {
     writer: mcap::Writer<File>,
     /// `(topic, channel)` of each topic of the signal table.
     channels: Vec<(&'static str, u16)>,
+    /// The protobuf message of each channel (none in the JSON encoding).
+    encoders: BTreeMap<u16, MessageDescriptor>,
     /// The model's joint names, in chain order.
     joint_names: Vec<String>,
     status: u16,
@@ -114,73 +166,68 @@ pub const VIEW_RATE: f64 = 100.0;
 
 impl Log {
     /// Creates the file and writes schemas, channels, attachments, metadata and the robot
-    /// description (`/robot_description` at t = 0) of a run of `config` on `resolved`.
+    /// description (`/robot_description` at t = 0) of a run of `config` on `resolved`, the
+    /// messages in `encoding` (named in the metadata under [`encoding::METADATA_KEY`]).
     pub fn create(
         path: &Path,
         resolved: &ResolvedModel,
         config: &SimConfig,
         scenario_text: &str,
         metadata: BTreeMap<String, String>,
+        encoding: Encoding,
     ) -> Result<Self> {
         let model = &resolved.model;
         let scene = Markers::new(model, config)?;
         let err = |e: mcap::McapError| mcap_error(path, e);
         let file = File::create(path).map_err(|e| Error::io(path, e))?;
         let mut w = mcap::Writer::with_options(file, write_options()).map_err(err)?;
-        let none = BTreeMap::new();
         let joint_names = model.joint_names();
         let mut channels = Vec::new();
+        let mut add = Adder {
+            w: &mut w,
+            encoding,
+            encoders: BTreeMap::new(),
+            path,
+        };
         for topic in signals::topics() {
             let schema = signals::schema(topic, &joint_names).map_err(|e| Error::Log {
                 path: path.to_path_buf(),
                 message: e.to_string(),
             })?;
-            let schema = w
-                .add_schema(
-                    topic.trim_start_matches('/'),
-                    "jsonschema",
-                    schema.to_string().as_bytes(),
-                )
-                .map_err(err)?;
-            let channel = w.add_channel(schema, topic, "json", &none).map_err(err)?;
+            let name = topic.trim_start_matches('/');
+            let message = format!("zmp.{}", proto::type_name(name));
+            let schema = schema.to_string();
+            let channel = add.channel(topic, name, &schema, Proto::Derived(&message))?;
             channels.push((topic, channel));
         }
         let mut flags: Vec<&str> = Status::from_bits(u32::MAX).names().collect();
         flags.push("bits");
-        let schema = w
-            .add_schema(
-                "controller_status",
-                "jsonschema",
-                flag_schema(STATUS_TOPIC, &flags).as_bytes(),
-            )
-            .map_err(err)?;
-        let status = w
-            .add_channel(schema, STATUS_TOPIC, "json", &none)
-            .map_err(err)?;
+        let status = add.channel(
+            STATUS_TOPIC,
+            "controller_status",
+            &flag_schema(STATUS_TOPIC, &flags),
+            Proto::Derived("zmp.ControllerStatus"),
+        )?;
         let mut known = [0; foxglove::CHANNELS.len()];
         for (id, (topic, name, text)) in known.iter_mut().zip(foxglove::CHANNELS) {
-            let schema = w
-                .add_schema(name, "jsonschema", text.as_bytes())
-                .map_err(err)?;
-            *id = w.add_channel(schema, topic, "json", &none).map_err(err)?;
+            *id = add.channel(topic, name, text, Proto::Foxglove(name))?;
         }
         let [tf, joint_states, events, markers] = known;
-        let schema = w
-            .add_schema(
-                foxglove::ROBOT_DESCRIPTION_SCHEMA,
-                "jsonschema",
-                foxglove::robot_description_schema().as_bytes(),
-            )
-            .map_err(err)?;
-        let description = w
-            .add_channel(schema, foxglove::ROBOT_DESCRIPTION_TOPIC, "json", &none)
-            .map_err(err)?;
-        let schema = w
-            .add_schema("sole", "jsonschema", markers::sole_schema().as_bytes())
-            .map_err(err)?;
-        let sole = w
-            .add_channel(schema, markers::SOLE_TOPIC, "json", &none)
-            .map_err(err)?;
+        let description = add.channel(
+            foxglove::ROBOT_DESCRIPTION_TOPIC,
+            foxglove::ROBOT_DESCRIPTION_SCHEMA,
+            &foxglove::robot_description_schema(),
+            Proto::Derived(foxglove::ROBOT_DESCRIPTION_MESSAGE),
+        )?;
+        let sole = add.channel(
+            markers::SOLE_TOPIC,
+            "sole",
+            &markers::sole_schema(),
+            Proto::Derived("zmp.Sole"),
+        )?;
+        let encoders = add.encoders;
+        let mut metadata = metadata;
+        metadata.insert(encoding::METADATA_KEY.into(), encoding.name().into());
 
         for (name, media, data) in [
             (
@@ -226,6 +273,7 @@ impl Log {
         let mut log = Self {
             writer: w,
             channels,
+            encoders,
             joint_names,
             status,
             events,
@@ -258,9 +306,14 @@ impl Log {
             log_time: nanos(time),
             publish_time: nanos(time),
         };
-        let written = self
-            .writer
-            .write_to_known_channel(&header, value.to_string().as_bytes());
+        let data = match self.encoders.get(&channel) {
+            None => value.to_string().into_bytes(),
+            Some(message) => proto::encode(value, message).map_err(|message| Error::Log {
+                path: self.path.clone(),
+                message,
+            })?,
+        };
+        let written = self.writer.write_to_known_channel(&header, &data);
         match written {
             Ok(()) => Ok(()),
             Err(e) => {

@@ -1,5 +1,5 @@
 //! Reading a log back: [`Series`], the columns of a run by the signal table's paths, from an
-//! MCAP file written by [`super::Log`] or from samples in memory.
+//! MCAP file written by [`super::Log`] (in either encoding) or from samples in memory.
 
 use std::{collections::BTreeMap, path::Path};
 
@@ -8,6 +8,7 @@ use serde_json::Value;
 use zmp_sim::{Event, Sample, signals};
 
 use super::SCENARIO_ATTACHMENT;
+use super::decode::Decoder;
 use super::foxglove::{self, EVENT_TOPIC};
 use crate::error::{Error, Result};
 
@@ -102,7 +103,7 @@ impl Series {
     /// is read (see [`super::read::open`]).
     pub fn read(path: &Path) -> Result<Self> {
         let topics = signals::topics();
-        let mut channels: BTreeMap<u16, String> = BTreeMap::new();
+        let mut decoder = Decoder::default();
         let mut columns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         let mut time = Vec::new();
         let mut events = Vec::new();
@@ -111,18 +112,19 @@ impl Series {
         let mut scenario_text = None;
         let scan = super::read::scan(path, |record| {
             match record {
-                Record::Channel(c) => {
-                    channels.insert(c.id, c.topic.clone());
+                Record::Schema { .. } | Record::Channel(_) => {
+                    decoder.record(record).map_err(|message| Error::Log {
+                        path: path.to_path_buf(),
+                        message,
+                    })?;
                 }
                 Record::Metadata(m) => metadata.extend(m.metadata.clone()),
                 Record::Attachment { header, data, .. } if header.name == SCENARIO_ATTACHMENT => {
                     scenario_text = Some(String::from_utf8_lossy(data).into_owned());
                 }
                 Record::Message { header, data } => {
-                    let Some(topic) = channels.get(&header.channel_id).map(String::as_str) else {
-                        return Ok(());
-                    };
-                    let Ok(value) = serde_json::from_slice::<Value>(data) else {
+                    // A message that does not decode is skipped, as a channel zmp does not read.
+                    let Some((topic, Ok(value))) = decoder.message(header.channel_id, data) else {
                         return Ok(());
                     };
                     let t = header.log_time as f64 * 1e-9;

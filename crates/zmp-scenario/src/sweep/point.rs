@@ -47,6 +47,7 @@ impl Point {
             seed: Some(self.seed),
             mcap: None,
             max_steps: self.max_steps,
+            ..Options::default()
         };
         crate::runner::run(&self.load()?, &options, observer)
     }
