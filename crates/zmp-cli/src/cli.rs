@@ -109,6 +109,11 @@ pub struct RunArgs {
     /// Override the scenario's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// The log's message encoding: `json` (JSON Schemas) or `protobuf` (protobuf
+    /// descriptors, the more compact; both Foxglove-native) [default: the scenario's
+    /// `[output] encoding`, else json].
+    #[arg(long, value_name = "json|protobuf")]
+    pub encoding: Option<zmp_scenario::log::Encoding>,
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
     pub json: bool,

@@ -10,6 +10,7 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use pythonize::pythonize;
+use zmp_scenario::log::Encoding;
 use zmp_scenario::runner::Every;
 use zmp_scenario::{Flow, Loaded, Observer, Options, Scenario, Tick, assets};
 use zmp_sim::signals::{Column, Kind as SignalKind};
@@ -139,6 +140,8 @@ impl Observer for Collect {
 /// its leading slash, e.g. `momentum.true`, `joints.knee.angle`, `corner_forces.raw[0]`; SI
 /// units: s, rad, rad/s, N, m, N m s, N m; `sim.status` holds the controller's bits as a
 /// uint32 array, `sim.fallen` is a bool array),
+/// `encoding` (`"json"` or `"protobuf"`) replaces the scenario's `[output] encoding` of the
+/// log (a bad name is a `zmp.ConfigError`).
 /// `joint_names` (the URDF joints in chain order), `events` (list of dicts), `summary`
 /// (the figures `zmp run` prints, over every tick), `expectations` (verdicts), `fall_time`
 /// (s or None) and `metadata`. Everything in it pickles. Raises `zmp.ConfigError` for a bad
@@ -147,7 +150,7 @@ impl Observer for Collect {
 /// `KeyboardInterrupt`. A bug that panics inside zmp is a `zmp.InternalError`, never a
 /// `PanicException`.
 #[pyfunction]
-#[pyo3(signature = (scenario, seed = None, mcap = None, *, columns = None, every = None, max_steps = None))]
+#[pyo3(signature = (scenario, seed = None, mcap = None, *, columns = None, every = None, max_steps = None, encoding = None))]
 pub fn run_scenario<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
@@ -156,8 +159,15 @@ pub fn run_scenario<'py>(
     columns: Option<Vec<String>>,
     every: Option<&Bound<'py, PyAny>>,
     max_steps: Option<&Bound<'py, PyAny>>,
+    encoding: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     errors::guard(|| {
+        let encoding = encoding
+            .map(|e| {
+                e.parse::<Encoding>()
+                    .map_err(|why| errors::err(Kind::Config, format!("`encoding`: {why}")))
+            })
+            .transpose()?;
         let count = |v: &Bound<'py, PyAny>, name: &str, min: u64| {
             errors::integer(v, &format!("`{name}`"), Kind::Config, min..=u64::MAX)
         };
@@ -194,6 +204,7 @@ pub fn run_scenario<'py>(
             seed,
             mcap: mcap.as_deref(),
             max_steps,
+            encoding,
         };
         let mut collect = Collect {
             columns: selected.into_iter().map(|c| (c, Vec::new())).collect(),

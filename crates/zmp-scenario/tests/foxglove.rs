@@ -3,13 +3,19 @@
 //! validates against the schema its channel carries, which is the official schema vendored
 //! unchanged; broken messages fail (the validator is live); the scene on `/markers` agrees
 //! with the logged signals, recomputed here; the events read back with every field; and the
-//! shipped layout `foxglove/zmp-layout.json` names only topics and fields the log has.
+//! shipped layout `foxglove/zmp-layout.json` names only topics and fields the log has. In the
+//! protobuf encoding, the well-known channels carry the official descriptors (compiled here
+//! again from the vendored `.proto` files), and every message decoded with them validates
+//! against the official JSON schema and equals the JSON log's.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
-use zmp_scenario::log::{REACTION_SCALE, Series, TAP_SCALE, foxglove};
+use prost::Message as _;
+use prost_reflect::DescriptorPool;
+use prost_types::FileDescriptorSet;
+use zmp_scenario::log::{Encoding, REACTION_SCALE, Series, TAP_SCALE, foxglove, proto};
 use zmp_scenario::{Flow, Options, Tick, load, run};
 
 /// One message: log time (ns) and the JSON.
@@ -510,4 +516,91 @@ fn the_layout_names_only_what_the_log_has(messages: &Messages, fields: bool) {
         layout["configById"]["RosOut!events"]["topicToRender"],
         "/events"
     );
+}
+
+/// The official Foxglove descriptors of the well-known channels, compiled from the vendored
+/// `.proto` files (with their imports, without source info).
+fn official_descriptors() -> FileDescriptorSet {
+    let include = Path::new(env!("CARGO_MANIFEST_DIR")).join("schemas/proto");
+    let mut compiler = protox::Compiler::new([include]).unwrap();
+    compiler.include_imports(true).include_source_info(false);
+    compiler
+        .open_files(WELL_KNOWN[..4].iter().map(|(_, name)| {
+            format!("foxglove/{}.proto", name.trim_start_matches("foxglove."))
+        }))
+        .unwrap();
+    compiler.file_descriptor_set()
+}
+
+#[test]
+fn the_protobuf_log_carries_the_official_descriptors() {
+    let official = official_descriptors();
+    let pool = DescriptorPool::from_file_descriptor_set(official.clone()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    // The same run in JSON, for the values.
+    let (_, json_messages, _) = logged(dir.path(), "taps", 1.1);
+    let mut loaded = load("taps").unwrap();
+    loaded.scenario.sim.duration = 1.1;
+    let path = dir.path().join("taps-protobuf.mcap");
+    let options = Options {
+        mcap: Some(&path),
+        encoding: Some(Encoding::Protobuf),
+        ..Options::default()
+    };
+    run(&loaded, &options, &mut |_: &Tick<'_>| Flow::Continue).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("indexed");
+    let mut checked = BTreeMap::new();
+    for channel in summary.channels.values() {
+        let schema = channel.schema.as_ref().unwrap();
+        assert_eq!(channel.message_encoding, "protobuf");
+        assert_eq!(schema.encoding, "protobuf");
+        let Some((_, json_name)) = WELL_KNOWN.iter().find(|(t, _)| *t == channel.topic) else {
+            continue;
+        };
+        let set = FileDescriptorSet::decode(&schema.data[..]).unwrap();
+        let (message, json_schema) = if json_name.starts_with("foxglove.") {
+            // The schema is the official message, its files the official ones unchanged.
+            assert_eq!(schema.name, *json_name, "{}", channel.topic);
+            for file in &set.file {
+                assert_eq!(
+                    Some(file),
+                    official.file.iter().find(|f| f.name == file.name),
+                    "{}: {:?} is the official file",
+                    channel.topic,
+                    file.name
+                );
+            }
+            (
+                pool.get_message_by_name(json_name).unwrap(),
+                vendored(json_name),
+            )
+        } else {
+            // `/robot_description`: no official .proto; its descriptor is the log's own.
+            assert_eq!(schema.name, foxglove::ROBOT_DESCRIPTION_MESSAGE);
+            let own = DescriptorPool::from_file_descriptor_set(set).unwrap();
+            (
+                own.get_message_by_name(&schema.name).unwrap(),
+                foxglove::robot_description_schema(),
+            )
+        };
+        let v = validator(&json_schema);
+        checked.insert(channel.topic.clone(), (message, v, Vec::new()));
+    }
+    assert_eq!(checked.len(), WELL_KNOWN.len(), "{:?}", checked.keys());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let Some((message, v, out)) = checked.get_mut(&m.channel.topic) else {
+            continue;
+        };
+        let value = proto::decode(&m.data, message).unwrap();
+        if let Err(e) = v.validate(&value) {
+            panic!("{}: {e}\n{value}", m.channel.topic);
+        }
+        out.push((m.log_time, value));
+    }
+    for (topic, (_, _, decoded)) in &checked {
+        assert_eq!(decoded, &json_messages[topic], "{topic}");
+        assert!(!decoded.is_empty(), "{topic} has messages");
+    }
 }

@@ -67,6 +67,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         seed: args.seed,
         mcap: Some(&partial),
         max_steps: args.max_steps,
+        encoding: args.encoding,
     };
     let outcome = zmp_scenario::run(&loaded, &options, &mut progress);
     progress.bar.finish_and_clear();
@@ -115,6 +116,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             seed: args.seed,
             mcap: None,
             max_steps: args.max_steps,
+            ..Options::default()
         };
         Some((label, zmp_scenario::run(&other, &options, &mut quiet)?))
     } else {

@@ -7,7 +7,7 @@ float64 array; a numpy array may be either (its shape decides at run time), so i
 ``float | NDArray[np.float64]`` (narrow with ``isinstance``, or use ``np.asarray``)."""
 
 import os
-from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union, final, overload
+from typing import Any, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -413,6 +413,7 @@ def run_scenario(
     columns: Optional[Sequence[str]] = None,
     every: Optional[int] = None,
     max_steps: Optional[int] = None,
+    encoding: Optional[Literal["json", "protobuf"]] = None,
 ) -> RunResult:
     """Run a scenario (a dict with the TOML structure, a TOML text, a path, or a built-in name)
     in the rapier simulation exactly as ``zmp run`` does (paper Sections 3-4), the interpreter
@@ -422,7 +423,8 @@ def run_scenario(
     ``sim.status`` (uint32) and ``sim.fallen`` (bool). ``mcap``
     writes the log ``zmp run -o`` writes. ``columns`` selects the sample columns returned,
     ``every`` keeps every n-th tick (memory: 8 bytes per column per kept tick), ``max_steps``
-    bounds ticks x substeps. Raises ConfigError for a bad scenario or keyword (a dict's error
+    bounds ticks x substeps, ``encoding`` (``"json"`` or ``"protobuf"``) replaces the
+    scenario's ``[output] encoding`` of the log. Raises ConfigError for a bad scenario or keyword (a dict's error
     names the key path, e.g. ``sim.controller.gain``), ModelError for a bad model, InputError
     for an unknown column, FileError when a file cannot be read or written; Ctrl-C raises
     KeyboardInterrupt within about 10 ms."""
