@@ -13,10 +13,28 @@ use common::{scenario, signal, spawn, stderr, stdout, stream, wait_for_size, zmp
 /// with a warning.
 #[test]
 fn sigkill_leaves_every_closed_chunk_readable() {
+    killed_log_reads_back("json");
+}
+
+/// The same in the protobuf encoding (`zmp run --encoding protobuf`).
+#[test]
+fn sigkill_leaves_every_closed_chunk_of_a_protobuf_log_readable() {
+    killed_log_reads_back("protobuf");
+}
+
+fn killed_log_reads_back(encoding: &str) {
     let dir = tempfile::tempdir().unwrap();
     scenario(dir.path(), "long.toml", "long", 600.0);
     let mut child = spawn(
-        &["run", "long.toml", "-o", "k.mcap", "--no-plots"],
+        &[
+            "run",
+            "long.toml",
+            "-o",
+            "k.mcap",
+            "--no-plots",
+            "--encoding",
+            encoding,
+        ],
         dir.path(),
     );
     let partial = dir.path().join("k.mcap.partial");
@@ -50,6 +68,13 @@ fn sigkill_leaves_every_closed_chunk_readable() {
         .unwrap()
         .expect("the recovered log is indexed");
     assert_eq!(summary.stats.unwrap().message_count, read as u64);
+    assert!(
+        summary
+            .channels
+            .values()
+            .all(|c| c.message_encoding == encoding),
+        "{encoding}"
+    );
     assert_eq!(
         summary.attachment_indexes.len(),
         2,
