@@ -21,9 +21,8 @@ const FOXGLOVE_FILES: [&str; 4] = [
 fn foxglove_descriptors() {
     let include = "schemas/proto";
     println!("cargo:rerun-if-changed={include}");
-    let failed = |e: protox::Error| -> ! {
-        panic!("compiling the vendored Foxglove .proto files: {e:?}")
-    };
+    let failed =
+        |e: protox::Error| -> ! { panic!("compiling the vendored Foxglove .proto files: {e:?}") };
     let mut compiler = protox::Compiler::new([include]).unwrap_or_else(|e| failed(e));
     // With every import, without source info (the comments: the schema records stay small).
     compiler.include_imports(true).include_source_info(false);

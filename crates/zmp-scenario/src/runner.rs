@@ -220,9 +220,7 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
             sim.config(),
             &loaded.text,
             metadata.clone(),
-            options
-                .encoding
-                .unwrap_or(loaded.scenario.output.encoding),
+            options.encoding.unwrap_or(loaded.scenario.output.encoding),
         )?),
         None => None,
     };

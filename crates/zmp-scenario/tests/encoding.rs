@@ -38,8 +38,18 @@ fn messages(path: &Path, encoding: Encoding) -> Messages {
     let mut out = Messages::new();
     for channel in summary.channels.values() {
         let schema = channel.schema.as_ref().expect("a schema");
-        assert_eq!(schema.encoding, encoding.schema_encoding(), "{}", channel.topic);
-        assert_eq!(channel.message_encoding, encoding.name(), "{}", channel.topic);
+        assert_eq!(
+            schema.encoding,
+            encoding.schema_encoding(),
+            "{}",
+            channel.topic
+        );
+        assert_eq!(
+            channel.message_encoding,
+            encoding.name(),
+            "{}",
+            channel.topic
+        );
         out.insert(channel.topic.clone(), Vec::new());
     }
     let mut decoder = Decoder::default();
@@ -163,12 +173,20 @@ fn an_unknown_encoding_is_an_error_naming_its_line_and_key() {
     let text = e.to_string();
     assert!(text.contains("yaml") && text.contains("protobuf"), "{text}");
     // An unknown key of `[output]` too.
-    let e = parse(&SCENARIO.replace("encoding =", "encodign ="), "t.toml", None).unwrap_err();
+    let e = parse(
+        &SCENARIO.replace("encoding =", "encodign ="),
+        "t.toml",
+        None,
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("output.encodign"), "{e}");
     // The name as the command line and Python give it.
     assert_eq!("protobuf".parse::<Encoding>(), Ok(Encoding::Protobuf));
     let e = "proto".parse::<Encoding>().unwrap_err();
-    assert!(e.contains("`proto`") && e.contains("`json`, `protobuf`"), "{e}");
+    assert!(
+        e.contains("`proto`") && e.contains("`json`, `protobuf`"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -188,7 +206,10 @@ fn a_value_the_descriptor_cannot_hold_is_an_error_naming_the_field() {
                       "knee": {"angle": 0.25}});
     let bytes = proto::encode(&good, &m).unwrap();
     // Every field back, the -0.0s too.
-    assert_eq!(proto::decode(&bytes, &m).unwrap().to_string(), good.to_string());
+    assert_eq!(
+        proto::decode(&bytes, &m).unwrap().to_string(),
+        good.to_string()
+    );
     for (bad, field) in [
         (json!({"x": "1"}), "zmp.T.x"),
         (json!({"n": 1.5}), "zmp.T.n"),

@@ -11,10 +11,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use serde_json::{Value, json};
 use prost::Message as _;
 use prost_reflect::DescriptorPool;
 use prost_types::FileDescriptorSet;
+use serde_json::{Value, json};
 use zmp_scenario::log::{Encoding, REACTION_SCALE, Series, TAP_SCALE, foxglove, proto};
 use zmp_scenario::{Flow, Options, Tick, load, run};
 
@@ -525,9 +525,11 @@ fn official_descriptors() -> FileDescriptorSet {
     let mut compiler = protox::Compiler::new([include]).unwrap();
     compiler.include_imports(true).include_source_info(false);
     compiler
-        .open_files(WELL_KNOWN[..4].iter().map(|(_, name)| {
-            format!("foxglove/{}.proto", name.trim_start_matches("foxglove."))
-        }))
+        .open_files(
+            WELL_KNOWN[..4].iter().map(|(_, name)| {
+                format!("foxglove/{}.proto", name.trim_start_matches("foxglove."))
+            }),
+        )
         .unwrap();
     compiler.file_descriptor_set()
 }

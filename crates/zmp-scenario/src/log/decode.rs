@@ -65,9 +65,7 @@ impl Decoder {
             .ok_or_else(|| format!("no schema record {schema} before it"))?;
         let want = Encoding::Protobuf.schema_encoding();
         if encoding != want {
-            return Err(format!(
-                "its schema `{name}` is `{encoding}`, not `{want}`"
-            ));
+            return Err(format!("its schema `{name}` is `{encoding}`, not `{want}`"));
         }
         let pool = DescriptorPool::decode(data.as_slice())
             .map_err(|e| format!("its schema `{name}` is no FileDescriptorSet: {e}"))?;

@@ -66,13 +66,16 @@ impl std::str::FromStr for Encoding {
 
     /// An encoding by its [`Encoding::name`]; an unknown name is an error listing the names.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| {
-            let names: Vec<String> = Self::ALL.iter().map(|e| format!("`{e}`")).collect();
-            format!(
-                "unknown log encoding `{s}`: expected one of {}",
-                names.join(", ")
-            )
-        })
+        Self::ALL
+            .into_iter()
+            .find(|e| e.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<String> = Self::ALL.iter().map(|e| format!("`{e}`")).collect();
+                format!(
+                    "unknown log encoding `{s}`: expected one of {}",
+                    names.join(", ")
+                )
+            })
     }
 }
 

@@ -33,8 +33,8 @@ mod series;
 pub use markers::{Markers, PERIOD as MARKER_PERIOD, REACTION_SCALE, SOLE_TOPIC, TAP_SCALE};
 pub use series::Series;
 
-use encoding::{Proto, channel_schema};
 pub use encoding::Encoding;
+use encoding::{Proto, channel_schema};
 use prost_reflect::MessageDescriptor;
 
 use crate::error::{Error, Result};
@@ -99,12 +99,11 @@ impl Adder<'_> {
         proto: Proto<'_>,
     ) -> Result<u16> {
         let path = self.path;
-        let schema = channel_schema(self.encoding, json_name, json_text, proto).map_err(|e| {
-            Error::Log {
+        let schema =
+            channel_schema(self.encoding, json_name, json_text, proto).map_err(|e| Error::Log {
                 path: path.to_path_buf(),
                 message: format!("channel `{topic}`: {e}"),
-            }
-        })?;
+            })?;
         let err = |e| mcap_error(path, e);
         let id = self
             .w

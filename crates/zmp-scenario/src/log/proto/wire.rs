@@ -131,7 +131,8 @@ fn uint(value: &Value) -> Result<u64, String> {
 }
 
 fn int32(value: &Value) -> Result<i32, String> {
-    i32::try_from(int(value)?).map_err(|_| format!("{value} is out of the range of a 32-bit integer"))
+    i32::try_from(int(value)?)
+        .map_err(|_| format!("{value} is out of the range of a 32-bit integer"))
 }
 
 fn uint32(value: &Value) -> Result<u32, String> {
@@ -143,7 +144,9 @@ fn uint32(value: &Value) -> Result<u32, String> {
 fn float(value: &Value) -> Result<f64, String> {
     match value {
         Value::Null => Ok(f64::NAN),
-        v => v.as_f64().ok_or_else(|| format!("a number expected, not {v}")),
+        v => v
+            .as_f64()
+            .ok_or_else(|| format!("a number expected, not {v}")),
     }
 }
 
