@@ -31,7 +31,7 @@ pub struct Header {
 }
 
 /// The `[output]` table: how the run's log is written.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Output {
     /// The encoding of the log's messages: `"json"` (the default) or `"protobuf"` (see
