@@ -69,11 +69,9 @@ pub fn type_name(name: &str) -> String {
         .collect()
 }
 
-/// The message `name` for the JSON Schema object `schema`: one field per property, numbered
-/// from 1 in the schema's order (`number` → `double`, `integer` → `int64`, `boolean` →
-/// `bool`, `string` → `string`, an `array` → a repeated field of its `items`, an `object` → a
-/// nested message named after the property). `full` is the message's full name (`zmp.Joints`,
-/// its last part its name); `path` names the place in errors.
+/// The message for the JSON Schema object `schema`, by the mapping [`from_json_schema`]
+/// describes. `full` is the message's full name (`zmp.Joints`, its last part its name);
+/// `path` names the place in errors.
 fn message(full: &str, schema: &Value, path: &str) -> Result<DescriptorProto, String> {
     let name = full.rsplit('.').next().unwrap_or(full);
     let props = schema
@@ -136,7 +134,10 @@ fn message(full: &str, schema: &Value, path: &str) -> Result<DescriptorProto, St
 /// The descriptor of the message `full_name` (`zmp.Joints`, `std_msgs.msg.String`: the part
 /// before the last dot is the package) for the JSON Schema `schema`, in its own proto3 file
 /// `<package as a path>/<name>.proto`: the protobuf form of a channel whose JSON form that
-/// schema describes (see [`message`] for the mapping). An error names the property no
+/// schema describes: one field per property, numbered from 1 in the schema's order
+/// (`number` → `double`, `integer` → `int64`, `boolean` → `bool`, `string` → `string`, an
+/// `array` → a repeated field of its `items`, an `object` → a nested message named after the
+/// property, `knee` → `Knee`). An error names the property no
 /// descriptor can be made for.
 pub fn from_json_schema(full_name: &str, schema: &Value) -> Result<MessageDescriptor, String> {
     let (package, name) = full_name
