@@ -436,6 +436,55 @@ fn interrupt_leaves_a_finished_log() {
 }
 
 /// The metadata record of a log, as a map.
+/// `--encoding protobuf` writes a protobuf log (every channel and schema, and the metadata
+/// says so) that `zmp plot` reads; an unknown name is a usage error listing the names.
+#[test]
+fn run_encoding_protobuf_and_a_bad_encoding_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = short_scenario(dir.path(), "");
+    let scenario = path.to_str().unwrap();
+    let o = zmp(
+        &[
+            "run",
+            scenario,
+            "-o",
+            "p.mcap",
+            "--no-plots",
+            "--encoding",
+            "protobuf",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let bytes = std::fs::read(dir.path().join("p.mcap")).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("indexed");
+    for c in summary.channels.values() {
+        assert_eq!(c.message_encoding, "protobuf", "{}", c.topic);
+        assert_eq!(
+            c.schema.as_ref().unwrap().encoding,
+            "protobuf",
+            "{}",
+            c.topic
+        );
+    }
+    assert_eq!(metadata_of(&bytes)["encoding"], "protobuf");
+    let o = zmp(&["plot", "p.mcap", "-o", "plots"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.path().join("plots/fig10_momentum.svg").exists());
+
+    let o = zmp(
+        &["run", scenario, "-o", "x.mcap", "--encoding", "cbor"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("unknown log encoding `cbor`") && e.contains("`json`, `protobuf`"),
+        "{e}"
+    );
+    assert!(!dir.path().join("x.mcap").exists());
+}
+
 fn metadata_of(bytes: &[u8]) -> std::collections::BTreeMap<String, String> {
     let summary = mcap::Summary::read(bytes).unwrap().expect("indexed");
     let mut out = std::collections::BTreeMap::new();
