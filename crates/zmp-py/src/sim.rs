@@ -151,6 +151,8 @@ impl Observer for Collect {
 /// `PanicException`.
 #[pyfunction]
 #[pyo3(signature = (scenario, seed = None, mcap = None, *, columns = None, every = None, max_steps = None, encoding = None))]
+// One argument per Python parameter: the signature is Python's.
+#[allow(clippy::too_many_arguments)]
 pub fn run_scenario<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
