@@ -27,7 +27,7 @@ def test_config_round_trips_with_the_additions():
     ctl = zmp.MomentumController(zmp.Leg.desktop(), posture={"x_ref": 0.01}, **{k: v for k, v in ALL.items() if k != "posture"})
     cfg = ctl.config
     assert cfg["posture"] == {"x_ref": 0.01, "rate": None}
-    assert cfg["estimator"] == {"angle_noise": 1e-5, "acceleration_noise": 1.0}
+    assert cfg["estimator"] == {"angle_noise": 1e-5, "acceleration_noise": 0.1, "friction": None}
     assert cfg["observer"] == {"rate": None}
     assert cfg["tangential_force"] == "model"
     assert zmp.MomentumController.from_config(zmp.Leg.desktop(), cfg).config == cfg
@@ -95,3 +95,16 @@ def test_fault_detection_from_python():
     assert not np.any(flags[:40] & dead) and np.all(flags[40:] & dead)
     # The partner (cell 0) stands in: F_N as if the cell were alive.
     np.testing.assert_allclose(run["normal_force"][40:], 2 * f[40:, 0] + f[40:, 2] + f[40:, 3])
+
+
+def test_estimator_friction_is_a_per_joint_table():
+    friction = {"coulomb": [0.004, 0.002], "viscous": [5e-4, 5e-4]}
+    ctl = zmp.MomentumController(zmp.Leg.desktop(), estimator={"friction": friction}, tangential_force="model")
+    got = ctl.config["estimator"]["friction"]
+    assert got["coulomb"][:2] == [0.004, 0.002] and got["coulomb"][2:] == [0.0] * 4
+    assert got["viscous"][:2] == [5e-4, 5e-4]
+    assert got["stiction_rate"] > 0
+    with pytest.raises(zmp.ConfigError):
+        zmp.MomentumController(zmp.Leg.desktop(), estimator={"friction": {"coulomb": [-1.0]}})
+    with pytest.raises(zmp.ConfigError):
+        zmp.MomentumController(zmp.Leg.desktop(), estimator={"friction": {"coulomb": [0.0] * 7}})
