@@ -84,6 +84,14 @@ fn config_errors_have_distinct_messages<T: Real>() {
     let _ = T::zero();
 }
 
+/// The estimator's friction table of `c`, turning the estimator and the table on.
+fn with_friction<T: Real>(c: &mut ControllerConfig<T>) -> &mut zmp_core::JointFriction<T> {
+    c.estimator
+        .get_or_insert_with(Default::default)
+        .friction
+        .get_or_insert_with(Default::default)
+}
+
 /// The bounds of each setting: the documented boundary value is accepted, the one beyond
 /// refused with the setting's error.
 fn validation_keeps_the_documented_bounds<T: Real>() {
@@ -133,6 +141,37 @@ fn validation_keeps_the_documented_bounds<T: Real>() {
             let mut c = good;
             set(&mut c, T::lit(x));
             assert_eq!(MomentumController::new(chain, c).unwrap_err(), err, "{x}");
+        }
+    }
+    // The estimator's joint friction: coefficients >= 0 and finite, the stiction rate > 0.
+    let friction: [(Setter<T>, &[f64], &[f64]); 3] = [
+        (
+            |c, x| with_friction(c).coulomb[1] = x,
+            &[0.0, 1.0],
+            &[-1e-6, f64::NAN],
+        ),
+        (
+            |c, x| with_friction(c).viscous[5] = x,
+            &[0.0, 1.0],
+            &[-1e-6, f64::INFINITY],
+        ),
+        (
+            |c, x| with_friction(c).stiction_rate = x,
+            &[1e-6],
+            &[0.0, -1.0, f64::NAN],
+        ),
+    ];
+    for (set, accepted, refused) in friction {
+        for &x in accepted {
+            let mut c = good;
+            set(&mut c, T::lit(x));
+            assert!(MomentumController::new(chain, c).is_ok(), "friction {x}");
+        }
+        for &x in refused {
+            let mut c = good;
+            set(&mut c, T::lit(x));
+            let err = MomentumController::new(chain, c).unwrap_err();
+            assert_eq!(err, ConfigError::Estimator, "friction {x}");
         }
     }
     let mut c = good;
