@@ -209,29 +209,20 @@ fn estimator_models_the_joint_friction() {
     };
     let mut known = JointFriction::default();
     known.coulomb[0] = coulomb;
-    let a = run(
-        estimator(Some(known)),
-        [0.0; 2],
-        3.0,
-        true,
-        coulomb,
-        encoders,
-        |_| 0.0,
-    );
-    let b = run(
-        estimator(None),
-        [0.0; 2],
-        3.0,
-        true,
-        coulomb,
-        encoders,
-        |_| 0.0,
-    );
-    let rms = |r: &Run| {
+    let k_error = |friction| {
+        let r = run(
+            estimator(friction),
+            [0.0; 2],
+            3.0,
+            true,
+            coulomb,
+            encoders,
+            |_| 0.0,
+        );
         let late = &r.ticks[500..];
         (late.iter().map(|t| (t.2 - t.1).powi(2)).sum::<f64>() / late.len() as f64).sqrt()
     };
-    let (ka, kb) = (rms(&a), rms(&b));
+    let (ka, kb) = (k_error(Some(known)), k_error(None));
     eprintln!("K estimate error RMS: friction modelled {ka:.3e}, not {kb:.3e} N m s");
     assert!(2.0 * ka < kb, "K error {ka:e} vs {kb:e}");
 }
