@@ -35,7 +35,8 @@
 //!   checks and host-side simulation without a physics engine).
 //!
 //! ## Features
-//! - `std` (default): the standard library's float functions instead of libm.
+//! - `std` (default): the standard library's float functions instead of libm (the
+//!   kinematics' `sin_cos` is zmp-core's own either way).
 //! - `serde`: `Serialize` and `Deserialize` (no_std, no allocation) on the model
 //!   ([`Chain`], [`Foot`], [`Link`], [`Sole`], [`Sagittal`]), the configuration
 //!   ([`ControllerSettings`], [`ControllerConfig`], [`TangentialForce`], [`Calibration`]),
