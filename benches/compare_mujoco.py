@@ -20,7 +20,9 @@ zmp thus does more per step than MuJoCo does (sensors, the controller, the summa
 
 Runs alternate A B A B (zmp, MuJoCo, zmp, ...) so that the load of the machine hits both
 alike; prints the median control steps per second of each, by CPU time
-(`time.process_time`) and by wall clock, and the ratio zmp / MuJoCo (> 1: zmp is faster).
+(`time.process_time`) and by wall clock, the spread (the slowest and fastest run, k steps/s)
+and the ratio zmp / MuJoCo (> 1: zmp is faster) of the medians, with the range of the ratios
+of the runs paired in alternation.
 """
 
 from __future__ import annotations
@@ -174,6 +176,15 @@ def main() -> None:
     def rate(name: str, which: int) -> float:
         return ticks / statistics.median(t[which] for t in runs[name])
 
+    def spread(name: str, which: int) -> str:
+        rates = [ticks / t[which] / 1e3 for t in runs[name]]
+        return f"[{min(rates):.1f}, {max(rates):.1f}]"
+
+    def ratios(which: int) -> str:
+        # Rate ratio of each pair = MuJoCo time / zmp time.
+        r = [mj[which] / z[which] for z, mj in zip(runs["zmp"], runs["mujoco"])]
+        return f"[{min(r):.2f}, {max(r):.2f}]"
+
     load = os.getloadavg()
     print(
         f"zmp {zmp.__version__} vs MuJoCo {mujoco.__version__}: {model['name']}, {ticks} control "
@@ -185,6 +196,8 @@ def main() -> None:
     for label, which in (("CPU time", 0), ("wall", 1)):
         z, mj = rate("zmp", which), rate("mujoco", which)
         print(f"{label:<10}{z / 1e3:>18.1f}{mj / 1e3:>21.1f}{z / mj:>14.2f}x")
+        zs, ms = spread("zmp", which), spread("mujoco", which)
+        print(f"{'  range':<10}{zs:>18}{ms:>21}{ratios(which):>15}")
 
 
 if __name__ == "__main__":
