@@ -386,12 +386,14 @@ impl Simulation {
         for (j, rate) in rates_before.iter_mut().enumerate().take(dof) {
             *rate = self.world.joint_state(j).1;
         }
-        let velocities_before: Vec<(Vector, f64)> = (0..self.world.bodies.len())
-            .map(|i| {
-                let rb = self.world.body(i);
-                (rb.linvel(), rb.angvel().y)
-            })
-            .collect();
+        // The bodies' (linear velocity, pitch rate) before the step, on the stack: the foot and
+        // at most MAX_LINKS links.
+        let bodies = self.world.bodies.len();
+        let mut velocities_before = [(Vector::ZERO, 0.0); MAX_LINKS + 1];
+        for (i, slot) in velocities_before.iter_mut().enumerate().take(bodies) {
+            let rb = self.world.body(i);
+            *slot = (rb.linvel(), rb.angvel().y);
+        }
         self.world.pw.step();
         self.tick += 1;
 
@@ -399,7 +401,7 @@ impl Simulation {
         for (joint, tau) in sample.joints.iter_mut().zip(applied) {
             joint.torque_applied = tau;
         }
-        self.truth(&mut sample, &rates_before, &velocities_before);
+        self.truth(&mut sample, &rates_before, &velocities_before[..bodies]);
         self.sense_and_control(&mut sample);
         self.detect_fall(&mut sample);
         self.last = sample;

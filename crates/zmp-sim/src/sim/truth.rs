@@ -84,29 +84,31 @@ impl Simulation {
         // ZMP from motion: zmp-core's `zmp_from_motion` on the true states of the links above
         // the foot, in world axes about the ankle: mid-tick COM positions, end-of-tick
         // velocities, accelerations over the tick (consistent with the contact impulses).
-        if velocities_before.len() == self.world.bodies.len() {
-            let bodies: Vec<BodyState<f64>> = (1..self.world.bodies.len())
-                .map(|i| {
-                    let rb = self.world.body(i);
-                    let (v0, w0) = velocities_before[i];
-                    let v = rb.linvel();
-                    let w = rb.angvel().y;
-                    let c = rb.center_of_mass() - 0.5 * dt * v - ankle;
-                    let planar = |x: Vector| Sagittal::new(x.x, x.z);
-                    BodyState {
-                        joint: planar(rb.position().translation - ankle),
-                        com: planar(c),
-                        com_vel: planar(0.5 * (v + v0)),
-                        com_acc: planar((v - v0) / dt),
-                        pitch: pitch_of(*rb.rotation()),
-                        pitch_rate: 0.5 * (w + w0),
-                        pitch_acc: (w - w0) / dt,
-                    }
-                })
-                .collect();
+        let bodies = self.world.bodies.len();
+        if velocities_before.len() == bodies {
+            // The state of the link on body `i >= 1`, built straight into the chain's
+            // fixed-size state (no allocation per tick).
+            let link = |i: usize| {
+                let rb = self.world.body(i);
+                let (v0, w0) = velocities_before[i];
+                let v = rb.linvel();
+                let w = rb.angvel().y;
+                let c = rb.center_of_mass() - 0.5 * dt * v - ankle;
+                let planar = |x: Vector| Sagittal::new(x.x, x.z);
+                BodyState {
+                    joint: planar(rb.position().translation - ankle),
+                    com: planar(c),
+                    com_vel: planar(0.5 * (v + v0)),
+                    com_acc: planar((v - v0) / dt),
+                    pitch: pitch_of(*rb.rotation()),
+                    pitch_rate: 0.5 * (w + w0),
+                    pitch_acc: (w - w0) / dt,
+                }
+            };
             s.zmp_motion_true = any_n!(&self.chain, chain => {
+                // One link per body above the foot (the fallback to the first is never taken).
                 let state = ChainState {
-                    links: core::array::from_fn(|i| bodies.get(i).copied().unwrap_or(bodies[0])),
+                    links: core::array::from_fn(|i| link(if i + 1 < bodies { i + 1 } else { 1 })),
                 };
                 zmp_from_motion(chain, &state)
             })
