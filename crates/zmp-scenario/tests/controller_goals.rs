@@ -49,11 +49,18 @@ fn soft_foot(l: &mut Loaded) {
 
 #[test]
 fn long_stand_stands_with_the_additions_and_falls_without_on_a_soft_foot() {
-    let with = run_with("long-stand", |_| {});
-    let soft_with = run_with("long-stand", soft_foot);
-    let soft_without = run_with("long-stand", |l| {
-        soft_foot(l);
-        paper(&mut l.scenario.sim.controller);
+    // The three runs (1,350 s of simulated time) side by side, one core each while there are
+    // cores: this test is most of `cargo test --workspace`'s wall time.
+    let (with, soft_with, soft_without) = std::thread::scope(|s| {
+        let with = s.spawn(|| run_with("long-stand", |_| {}));
+        let soft_with = s.spawn(|| run_with("long-stand", soft_foot));
+        let soft_without = run_with("long-stand", |l| {
+            soft_foot(l);
+            paper(&mut l.scenario.sim.controller);
+        });
+        let join =
+            |h: std::thread::ScopedJoinHandle<'_, Outcome>| h.join().expect("a run panicked");
+        (join(with), join(soft_with), soft_without)
     });
     let (a, s, b) = (&with.summary, &soft_with.summary, &soft_without.summary);
     eprintln!(
