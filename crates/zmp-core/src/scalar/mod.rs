@@ -54,13 +54,14 @@ impl Real for f64 {
 /// `true` if every value is finite, by one floating-point test: `v * 0` is `±0` for a finite
 /// `v` and NaN for an infinite or NaN one, so the sum of the products is zero exactly when
 /// every value is finite. On a Cortex-M4F each value costs one multiply-accumulate, where
-/// `is_finite` moves it to the integer unit for a range test of its bits.
+/// `is_finite` moves it to the integer unit for a range test of its bits. The sum starts at
+/// the first product, not at `0` (which the compiler may not drop: `0 + -0` is `+0`).
 #[inline]
 pub(crate) fn all_finite<T: Real>(values: impl IntoIterator<Item = T>) -> bool {
-    values
-        .into_iter()
-        .fold(T::zero(), |acc, v| acc + v * T::zero())
-        == T::zero()
+    let mut values = values.into_iter();
+    values.next().is_none_or(|first| {
+        values.fold(first * T::zero(), |acc, v| acc + v * T::zero()) == T::zero()
+    })
 }
 
 #[cfg(test)]
