@@ -182,7 +182,7 @@ impl<T: Real> TangentialEstimate<T> {
             self.value += self.alpha * (raw - self.value);
         }
         self.previous = Some(momentum_x);
-        if self.value.is_finite() && momentum_x.is_finite() {
+        if crate::scalar::all_finite([self.value, momentum_x]) {
             Some(self.value)
         } else {
             self.value = T::zero();
