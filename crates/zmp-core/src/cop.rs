@@ -132,17 +132,33 @@ pub fn center_of_pressure<T: Real>(
         return CopReading::Invalid;
     }
     let clamped = forces.map(|f| if f < T::zero() { T::zero() } else { f });
-    calibrated_center_of_pressure(foot, &clamped, min_normal_force)
+    calibrated_center_of_pressure(foot, &clamped, unloaded_below(min_normal_force))
+}
+
+/// The normal force (N) below which [`center_of_pressure`] finds the foot unloaded:
+/// `min_normal_force`, but at least the smallest normal number; a NaN minimum gives it too,
+/// so the threshold is never NaN. (A comparison, not `max`: that is a libm call on a
+/// Cortex-M4F.)
+#[inline]
+pub(crate) fn unloaded_below<T: Real>(min_normal_force: T) -> T {
+    let floor = T::lit(f64::from(f32::MIN_POSITIVE));
+    if min_normal_force > floor {
+        min_normal_force
+    } else {
+        floor
+    }
 }
 
 /// [`center_of_pressure`] of forces already checked finite and clamped at zero, as
-/// [`Calibration::apply_finite`] gives them: the controller's tick, which skips the second
-/// test and clamp. (`Invalid` still comes out when the sum or the moments overflow.)
+/// [`Calibration::apply_finite`] gives them, with the threshold `threshold` (N) of
+/// [`unloaded_below`]: the controller's tick, which skips the second test and clamp and
+/// computes the threshold once per configuration. (`Invalid` still comes out when the sum or
+/// the moments overflow.)
 #[inline]
 pub(crate) fn calibrated_center_of_pressure<T: Real>(
     foot: &Foot<T>,
     forces: &[T; 4],
-    min_normal_force: T,
+    threshold: T,
 ) -> CopReading<T> {
     let (mut total, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
     for (&f, c) in forces.iter().zip(foot.corners.iter()) {
@@ -153,14 +169,6 @@ pub(crate) fn calibrated_center_of_pressure<T: Real>(
     if !total.is_finite() {
         return CopReading::Invalid;
     }
-    // At least the smallest normal number; a NaN minimum gives it too, so the threshold is
-    // never NaN. (A comparison, not `max`: that is a libm call on a Cortex-M4F.)
-    let floor = T::lit(f64::from(f32::MIN_POSITIVE));
-    let threshold = if min_normal_force > floor {
-        min_normal_force
-    } else {
-        floor
-    };
     if total < threshold {
         return CopReading::Unloaded {
             normal_force: total,

@@ -76,7 +76,7 @@ use tangential::TangentialEstimate;
 use crate::{
     CenterOfPressure, Chain, CopReading, JointState, Real, Status,
     ankle::ankle_torque_for_point_p_with,
-    cop::calibrated_center_of_pressure,
+    cop::{calibrated_center_of_pressure, unloaded_below},
     estimator::JointEstimator,
     faults::FaultDetector,
     forward_kinematics,
@@ -179,6 +179,9 @@ struct Derived<T> {
     half_hold_gravity: T,
     /// `phi1 - h`, m: the depth of `Psi` below the sole, which `F_T` acts over.
     psi_below_sole: T,
+    /// The normal force below which the foot is unloaded, N: the configuration's minimum, at
+    /// least the smallest normal number.
+    unloaded_below: T,
 }
 
 impl<T: Real> Derived<T> {
@@ -196,6 +199,7 @@ impl<T: Real> Derived<T> {
                 .map_or(T::zero(), |p| p.rate_for(config.gain)),
             half_hold_gravity: chain.gravity * config.dt * T::lit(0.5),
             psi_below_sole: config.phi1 - chain.foot.ankle_height,
+            unloaded_below: unloaded_below(config.min_normal_force),
         }
     }
 }
@@ -411,7 +415,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let (mut q_in, mut qd_in) = (input.q, input.qd);
         let forces = cfg.calibration.apply_finite(&input.corner_forces);
         let mut cop = match &forces {
-            Some(f) => calibrated_center_of_pressure(&chain.foot, f, cfg.min_normal_force),
+            Some(f) => calibrated_center_of_pressure(&chain.foot, f, self.derived.unloaded_below),
             None => CopReading::Invalid,
         };
         if let (Some(d), Some(forces)) = (self.faults.as_mut(), &forces) {
@@ -442,9 +446,11 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                         normal_force,
                     }),
                     None => match s.forces {
-                        Some(used) => {
-                            calibrated_center_of_pressure(&chain.foot, &used, cfg.min_normal_force)
-                        }
+                        Some(used) => calibrated_center_of_pressure(
+                            &chain.foot,
+                            &used,
+                            self.derived.unloaded_below,
+                        ),
                         None => cop,
                     },
                 };
