@@ -110,7 +110,8 @@ pub fn forward_kinematics<T: Real, const N: usize>(
 /// [`forward_kinematics`] without the accelerations, for the controller's tick, which reads
 /// only positions and velocities (`K_Psi` of eq. 8, `G`, `P_x`): `com_acc` and `pitch_acc`
 /// are left **zero**, not the centripetal values a zero `q_ddot` gives, so the result must
-/// not reach anything that reads them (the dynamics).
+/// not reach anything that reads them (the dynamics). `chain` must be finite (validated):
+/// the ankle's still frame is then skipped, to the same bits.
 #[inline]
 pub(crate) fn forward_velocities<T: Real, const N: usize>(
     chain: &Chain<T, N>,
@@ -139,11 +140,17 @@ fn kinematics<T: Real, const N: usize, const ACC: bool>(
     let mut origin_acc = Sagittal::zeros();
     let links = chain.links.iter().zip(out.links.iter_mut());
     let coords = q.iter().zip(qd.iter()).zip(qdd.iter());
-    for ((link, body), ((q, qd), qdd)) in links.zip(coords) {
+    for (i, ((link, body), ((q, qd), qdd))) in links.zip(coords).enumerate() {
         // Joint position in the parent frame, carried by the parent's motion.
         let j = link.joint.rotated(sin, cos);
-        let joint = origin + j;
-        let joint_vel = origin_vel + j.turned_by(rate);
+        let (joint, joint_vel) = if !ACC && i == 0 {
+            // The ankle, on the still foot: for a finite offset `r` (a validated chain) the
+            // general step, `0 + R(0) r` and `0 + 0 × r`, is `0 + r` and `(+0, +0)` to the
+            // bit (`x + 0 z` is `x` unless `x` is a zero, and `0 + ±0` is `+0`).
+            (origin + link.joint, Sagittal::zeros())
+        } else {
+            (origin + j, origin_vel + j.turned_by(rate))
+        };
         let joint_acc = if ACC {
             origin_acc + j.turned_by(acc) - j * (rate * rate)
         } else {
@@ -174,4 +181,55 @@ fn kinematics<T: Real, const N: usize, const ACC: bool>(
         origin_vel = joint_vel;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::DESKTOP_LEG;
+
+    /// `forward_velocities` gives `forward_kinematics`' positions, velocities, pitches and
+    /// pitch rates to the bit (the ankle's still frame skipped), for the desktop leg and for
+    /// ankle offsets of every sign (zeros of both signs included), in f32 and f64.
+    #[test]
+    fn forward_velocities_are_forward_kinematics_to_the_bit() {
+        fn check<T: Real>() {
+            // The shortest round-trip text: equal exactly when the values are (`-0.0` too).
+            let bits = |v: T| format!("{v:?}");
+            let values = [0.0, -0.0, 0.3, -1.2, 2.9, 1e-9];
+            let offsets = [
+                (0.0, 0.0),
+                (-0.0, -0.0),
+                (0.0, -0.0),
+                (0.01, -0.02),
+                (-0.03, 0.0),
+            ];
+            for (ox, oz) in offsets {
+                let mut chain = DESKTOP_LEG.cast::<T>();
+                chain.links[0].joint = Sagittal::new(T::lit(ox), T::lit(oz));
+                for (&a, &b) in values.iter().zip(values.iter().rev()) {
+                    let (q, qd) = ([T::lit(a), T::lit(b)], [T::lit(b), T::lit(-a)]);
+                    let full = forward_kinematics(&chain, &JointState::at_rest(q).with_rates(qd));
+                    let fast = forward_velocities(&chain, &q, &qd);
+                    for (f, v) in full.links.iter().zip(fast.links.iter()) {
+                        let pairs = [
+                            (f.joint.x, v.joint.x),
+                            (f.joint.z, v.joint.z),
+                            (f.com.x, v.com.x),
+                            (f.com.z, v.com.z),
+                            (f.com_vel.x, v.com_vel.x),
+                            (f.com_vel.z, v.com_vel.z),
+                            (f.pitch, v.pitch),
+                            (f.pitch_rate, v.pitch_rate),
+                        ];
+                        for (x, y) in pairs {
+                            assert_eq!(bits(x), bits(y), "offset ({ox}, {oz}), q {a} {b}");
+                        }
+                    }
+                }
+            }
+        }
+        check::<f32>();
+        check::<f64>();
+    }
 }
