@@ -208,6 +208,20 @@ fn finite_all<T: Real>(values: &[T]) -> bool {
     crate::scalar::all_finite(values.iter().copied())
 }
 
+/// `value` clamped into `[lo, hi]`, with `flag` set in `status` if it was outside.
+#[inline]
+fn clamp_flagged<T: Real>(value: T, lo: T, hi: T, flag: Status, status: &mut Status) -> T {
+    if value < lo {
+        status.insert(flag);
+        lo
+    } else if value > hi {
+        status.insert(flag);
+        hi
+    } else {
+        value
+    }
+}
+
 /// `value` if finite; otherwise zero, with [`Status::OVERFLOW`] set in `status`.
 fn finite_or_zero<T: Real>(value: T, status: &mut Status) -> T {
     if crate::scalar::all_finite([value]) {
@@ -602,16 +616,13 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let shift = self.derived.psi_below_sole * tangential / normal;
         let (lo, hi) = self.derived.zmp_range;
         let zmp_law = delta_law + shift;
-        let zmp = zmp_law.clamp(lo, hi);
-        if zmp != zmp_law {
-            status.insert(Status::CLAMPED);
-        }
+        // Each clamp flags itself from its own comparisons (a NaN passes unflagged: the
+        // finiteness test below then withholds the law).
+        let zmp = clamp_flagged(zmp_law, lo, hi, Status::CLAMPED, &mut status);
         let delta = zmp - shift;
         let raw_torque = ankle_torque_for_point_p_with(foot_moment, reaction, delta, cfg.phi1);
-        let torque = raw_torque.clamp(-cfg.torque_limit, cfg.torque_limit);
-        if torque != raw_torque {
-            status.insert(Status::SATURATED);
-        }
+        let limit = cfg.torque_limit;
+        let torque = clamp_flagged(raw_torque, -limit, limit, Status::SATURATED, &mut status);
         let zmp_command = zmp + (raw_torque - torque) / normal;
 
         let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
