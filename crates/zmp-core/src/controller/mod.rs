@@ -621,9 +621,19 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let zmp = clamp_flagged(zmp_law, lo, hi, Status::CLAMPED, &mut status);
         let delta = zmp - shift;
         let raw_torque = ankle_torque_for_point_p_with(foot_moment, reaction, delta, cfg.phi1);
+        // The ZMP the saturated torque puts on the ground, `zmp + (tau_raw - tau) / F_N`; the
+        // excess is zero unless saturated, and `zmp + 0 / F_N` is `zmp + 0`, so the division
+        // is skipped in the common tick to the same bits.
         let limit = cfg.torque_limit;
-        let torque = clamp_flagged(raw_torque, -limit, limit, Status::SATURATED, &mut status);
-        let zmp_command = zmp + (raw_torque - torque) / normal;
+        let (torque, zmp_command) = if raw_torque < -limit {
+            status.insert(Status::SATURATED);
+            (-limit, zmp + (raw_torque - -limit) / normal)
+        } else if raw_torque > limit {
+            status.insert(Status::SATURATED);
+            (limit, zmp + (raw_torque - limit) / normal)
+        } else {
+            (raw_torque, zmp + T::zero())
+        };
 
         let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
         if !all_finite || !status.law_applied() {
