@@ -76,7 +76,7 @@ use tangential::TangentialEstimate;
 use crate::{
     CenterOfPressure, Chain, CopReading, JointState, Real, Status,
     ankle::ankle_torque_for_point_p_with,
-    cop::calibrated_center_of_pressure,
+    cop::{calibrated_center_of_pressure, unloaded_below},
     estimator::JointEstimator,
     faults::FaultDetector,
     forward_kinematics,
@@ -179,6 +179,9 @@ struct Derived<T> {
     half_hold_gravity: T,
     /// `phi1 - h`, m: the depth of `Psi` below the sole, which `F_T` acts over.
     psi_below_sole: T,
+    /// The normal force below which the foot is unloaded, N: the configuration's minimum, at
+    /// least the smallest normal number.
+    unloaded_below: T,
 }
 
 impl<T: Real> Derived<T> {
@@ -196,12 +199,27 @@ impl<T: Real> Derived<T> {
                 .map_or(T::zero(), |p| p.rate_for(config.gain)),
             half_hold_gravity: chain.gravity * config.dt * T::lit(0.5),
             psi_below_sole: config.phi1 - chain.foot.ankle_height,
+            unloaded_below: unloaded_below(config.min_normal_force),
         }
     }
 }
 
 fn finite_all<T: Real>(values: &[T]) -> bool {
     crate::scalar::all_finite(values.iter().copied())
+}
+
+/// `value` clamped into `[lo, hi]`, with `flag` set in `status` if it was outside.
+#[inline]
+fn clamp_flagged<T: Real>(value: T, lo: T, hi: T, flag: Status, status: &mut Status) -> T {
+    if value < lo {
+        status.insert(flag);
+        lo
+    } else if value > hi {
+        status.insert(flag);
+        hi
+    } else {
+        value
+    }
 }
 
 /// `value` if finite; otherwise zero, with [`Status::OVERFLOW`] set in `status`.
@@ -411,7 +429,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let (mut q_in, mut qd_in) = (input.q, input.qd);
         let forces = cfg.calibration.apply_finite(&input.corner_forces);
         let mut cop = match &forces {
-            Some(f) => calibrated_center_of_pressure(&chain.foot, f, cfg.min_normal_force),
+            Some(f) => calibrated_center_of_pressure(&chain.foot, f, self.derived.unloaded_below),
             None => CopReading::Invalid,
         };
         if let (Some(d), Some(forces)) = (self.faults.as_mut(), &forces) {
@@ -442,9 +460,11 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
                         normal_force,
                     }),
                     None => match s.forces {
-                        Some(used) => {
-                            calibrated_center_of_pressure(&chain.foot, &used, cfg.min_normal_force)
-                        }
+                        Some(used) => calibrated_center_of_pressure(
+                            &chain.foot,
+                            &used,
+                            self.derived.unloaded_below,
+                        ),
                         None => cop,
                     },
                 };
@@ -596,17 +616,24 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let shift = self.derived.psi_below_sole * tangential / normal;
         let (lo, hi) = self.derived.zmp_range;
         let zmp_law = delta_law + shift;
-        let zmp = zmp_law.clamp(lo, hi);
-        if zmp != zmp_law {
-            status.insert(Status::CLAMPED);
-        }
+        // Each clamp flags itself from its own comparisons (a NaN passes unflagged: the
+        // finiteness test below then withholds the law).
+        let zmp = clamp_flagged(zmp_law, lo, hi, Status::CLAMPED, &mut status);
         let delta = zmp - shift;
         let raw_torque = ankle_torque_for_point_p_with(foot_moment, reaction, delta, cfg.phi1);
-        let torque = raw_torque.clamp(-cfg.torque_limit, cfg.torque_limit);
-        if torque != raw_torque {
+        // The ZMP the saturated torque puts on the ground, `zmp + (tau_raw - tau) / F_N`; the
+        // excess is zero unless saturated, and `zmp + 0 / F_N` is `zmp + 0`, so the division
+        // is skipped in the common tick to the same bits.
+        let limit = cfg.torque_limit;
+        let (torque, zmp_command) = if raw_torque < -limit {
             status.insert(Status::SATURATED);
-        }
-        let zmp_command = zmp + (raw_torque - torque) / normal;
+            (-limit, zmp + (raw_torque - -limit) / normal)
+        } else if raw_torque > limit {
+            status.insert(Status::SATURATED);
+            (limit, zmp + (raw_torque - limit) / normal)
+        } else {
+            (raw_torque, zmp + T::zero())
+        };
 
         let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
         if !all_finite || !status.law_applied() {
