@@ -25,10 +25,11 @@ const TINY: f64 = f64::from_bits(0x3e46_a09e_0000_0000);
 /// the argument by `pi/2` (Cody–Waite, or Payne–Hanek for huge `x`) and calls the same
 /// kernels; infinities and NaN give NaN.
 ///
-/// Why not the standard library: Rust's `f64::sin_cos` is two separate calls of the
-/// platform's `sin` and `cos` (glibc on Linux), each out of line with its own range
-/// reduction: ~110 instructions for the pair on x86-64, where the inline kernels take ~50
-/// (callgrind, the f64 tick of the paper's law: 746 -> 627 instructions for its two pitches).
+/// Why not the standard library: Rust's `f64::sin_cos` becomes one out-of-line call of the
+/// platform's `sincos` (glibc on Linux; LLVM merges the `sin` and `cos` calls), with its own
+/// range reduction and the caller's registers spilled around it: ~100 instructions a call on
+/// x86-64, where the inline kernels take ~50 (callgrind, the f64 tick of the paper's law,
+/// two calls: 748 -> 627 instructions).
 /// The result also no longer depends on the platform's libm: f64 gives the same bits on
 /// every target, with or without `std`.
 #[inline]
