@@ -595,12 +595,20 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         };
 
         let normal = normal_force;
+        // The law (eq. 14), the shift `(phi1 - h) F_T / F_N` and a saturated torque's ZMP
+        // each divide by `F_N`: one division, known from the cells long before the law's
+        // numerator (which waits on the kinematics), and a product in each, so no division
+        // sits on the chain from the encoders to the torque (a product may differ from the
+        // quotient in the last bit). A loaded `F_N` is at least the unloaded threshold (the
+        // smallest normal f32 or more) or, in the fault detector's safe mode, the weight; an
+        // extreme one still ends in the finiteness test below, as the quotients did.
+        let inv_normal = T::one() / normal;
         // The torque is held for one tick while the body moves on and gravity's moment
         // drifts at dG/dt = g P_x. The law uses its mean over the hold, G + g P_x dt / 2;
         // with G alone the loop settles off K_ref by about g dt / (2 z_com) K_ref.
         let gravity_hold = gravity + momentum_x * self.derived.half_hold_gravity;
         let delta_law =
-            (gravity_hold + disturbance + cfg.gain * (momentum - momentum_reference)) / normal;
+            (gravity_hold + disturbance + cfg.gain * (momentum - momentum_reference)) * inv_normal;
         let tangential = match model_tangential {
             // eq. (6) at the law's point, tau = m_0 g x_0 - phi1 F_T - F_N delta', with
             // F_T = f0 + c tau: tau = (m_0 g x_0 - phi1 f0 - F_N delta') / (1 + phi1 c).
@@ -613,7 +621,7 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             None => tangential_out,
         };
         let reaction = GroundReaction { tangential, normal };
-        let shift = self.derived.psi_below_sole * tangential / normal;
+        let shift = self.derived.psi_below_sole * tangential * inv_normal;
         let (lo, hi) = self.derived.zmp_range;
         let zmp_law = delta_law + shift;
         // Each clamp flags itself from its own comparisons (a NaN passes unflagged: the
@@ -622,15 +630,15 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
         let delta = zmp - shift;
         let raw_torque = ankle_torque_for_point_p_with(foot_moment, reaction, delta, cfg.phi1);
         // The ZMP the saturated torque puts on the ground, `zmp + (tau_raw - tau) / F_N`; the
-        // excess is zero unless saturated, and `zmp + 0 / F_N` is `zmp + 0`, so the division
-        // is skipped in the common tick to the same bits.
+        // excess is zero unless saturated, and `zmp + 0 (1 / F_N)` is `zmp + 0`, so the
+        // product is skipped in the common tick to the same bits.
         let limit = cfg.torque_limit;
         let (torque, zmp_command) = if raw_torque < -limit {
             status.insert(Status::SATURATED);
-            (-limit, zmp + (raw_torque - -limit) / normal)
+            (-limit, zmp + (raw_torque - -limit) * inv_normal)
         } else if raw_torque > limit {
             status.insert(Status::SATURATED);
-            (limit, zmp + (raw_torque - limit) / normal)
+            (limit, zmp + (raw_torque - limit) * inv_normal)
         } else {
             (raw_torque, zmp + T::zero())
         };
