@@ -643,7 +643,9 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             (raw_torque, zmp + T::zero())
         };
 
-        let all_finite = finite_all(&[delta_law, delta, torque, zmp_command]);
+        // In the order they are ready (the test's sum is a chain; its answer is the same in
+        // any order), the torque, the end of the tick's longest chain, last.
+        let all_finite = finite_all(&[delta_law, zmp_command, delta, torque]);
         if !all_finite || !status.law_applied() {
             // Only extreme (finite) inputs get here, e.g. a `K_ref` of 1e38 N m s in f32 or a
             // gravity moment over a subnormal `F_N`; no combination of them may command a
