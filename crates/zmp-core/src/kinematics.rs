@@ -132,15 +132,28 @@ fn kinematics<T: Real, const N: usize, const ACC: bool>(
     let mut out = ChainState {
         links: [BodyState::still(Sagittal::zeros()); N],
     };
+    // Every link's absolute pitch `theta_i = q_0 + ... + q_i`.
+    let mut pitch = T::zero();
+    let pitches = q.map(|q| {
+        pitch += q;
+        pitch
+    });
+    // Without the accelerations (the paper's law's tick) every sine and cosine first: the
+    // recursion waits on them, and so all of them are in flight at once (the same
+    // operations, so the same bits, as taking each in the recursion). With them, each in
+    // the recursion: on the Cortex-M4F the early ones took the estimator's tick 8 more
+    // instructions than this (16 more than before either).
+    let early = (!ACC).then(|| pitches.map(|p| p.sin_cos_rad()));
+    let mut early = early.iter().flatten();
     // The parent's frame: pose, joint origin, origin velocity and acceleration.
     let (mut sin, mut cos) = (T::zero(), T::one());
-    let (mut pitch, mut rate, mut acc) = (T::zero(), T::zero(), T::zero());
+    let (mut rate, mut acc) = (T::zero(), T::zero());
     let mut origin = Sagittal::zeros();
     let mut origin_vel = Sagittal::zeros();
     let mut origin_acc = Sagittal::zeros();
     let links = chain.links.iter().zip(out.links.iter_mut());
-    let coords = q.iter().zip(qd.iter()).zip(qdd.iter());
-    for (i, ((link, body), ((q, qd), qdd))) in links.zip(coords).enumerate() {
+    let coords = pitches.iter().zip(qd.iter().zip(qdd.iter()));
+    for (i, ((link, body), (&pitch, (qd, qdd)))) in links.zip(coords).enumerate() {
         // Joint position in the parent frame, carried by the parent's motion.
         let j = link.joint.rotated(sin, cos);
         let (joint, joint_vel) = if !ACC && i == 0 {
@@ -156,12 +169,14 @@ fn kinematics<T: Real, const N: usize, const ACC: bool>(
         } else {
             Sagittal::zeros()
         };
-        pitch += *q;
         rate += *qd;
         if ACC {
             acc += *qdd;
         }
-        (sin, cos) = pitch.sin_cos_rad();
+        (sin, cos) = match early.next() {
+            Some(&trig) => trig,
+            None => pitch.sin_cos_rad(),
+        };
         let c = link.com.rotated(sin, cos);
         *body = BodyState {
             joint,
