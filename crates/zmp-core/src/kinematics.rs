@@ -143,7 +143,13 @@ fn kinematics<T: Real, const N: usize, const ACC: bool>(
     // operations, so the same bits, as taking each in the recursion). With them, each in
     // the recursion: on the Cortex-M4F the early ones took the estimator's tick 8 more
     // instructions than this (16 more than before either).
-    let early = (!ACC).then(|| pitches.map(|p| p.sin_cos_rad()));
+    let early = (!ACC).then(|| {
+        let mut trig = [(T::zero(), T::one()); N];
+        for (t, p) in trig.iter_mut().zip(pitches.iter()) {
+            *t = p.sin_cos_rad();
+        }
+        trig
+    });
     let mut early = early.iter().flatten();
     // The parent's frame: pose, joint origin, origin velocity and acceleration.
     let (mut sin, mut cos) = (T::zero(), T::one());
