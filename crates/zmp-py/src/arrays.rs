@@ -1,6 +1,10 @@
 //! numpy in and out: one state or a trajectory, copied into contiguous rows in their logical
-//! order, computed in Rust with the interpreter released for large batches and Ctrl-C checked
-//! between chunks.
+//! order (or, for [`arg`], read in place when numpy already holds them so), computed in Rust
+//! with the interpreter released for large batches and Ctrl-C checked between chunks.
+//!
+//! An argument read in place is read while the interpreter is released, as numpy's own
+//! functions read theirs: another Python thread writing into the array meanwhile changes what
+//! is read (a copy would have been taken before), so such a caller must not do that.
 
 use std::ops::Range;
 
@@ -59,9 +63,58 @@ impl Rows {
         }
     }
 
+    /// The numbers as a [`View`].
+    #[inline]
+    pub fn view(&self) -> View<'_> {
+        View {
+            data: &self.data,
+            width: self.width,
+            batch: self.batch,
+            name: self.name,
+        }
+    }
+
     /// Sample `i` (sample 0 for a single sample, which broadcasts).
     #[inline]
     pub fn row(&self, i: usize) -> &[f64] {
+        self.view().row(i)
+    }
+
+    /// Sample `i` as an array of `N` (missing entries are 0).
+    #[inline]
+    pub fn arr<const N: usize>(&self, i: usize) -> [f64; N] {
+        self.view().arr(i)
+    }
+
+    /// Sample `i`'s first number.
+    #[inline]
+    pub fn scalar(&self, i: usize) -> f64 {
+        self.view().scalar(i)
+    }
+
+    /// Raises `zmp.InputError` if a value is NaN or infinite.
+    pub fn require_finite(self) -> PyResult<Self> {
+        self.view().require_finite()?;
+        Ok(self)
+    }
+}
+
+/// An argument's numbers in their logical (row-major) order, wherever they are: in a
+/// [`Rows`] copy or in place in numpy's buffer ([`Arg`]). `Send` and `Sync`, for the
+/// computation with the interpreter released.
+#[derive(Clone, Copy, Debug)]
+pub struct View<'a> {
+    data: &'a [f64],
+    width: usize,
+    /// `None` for one sample, `Some(T)` for a trajectory.
+    pub batch: Option<usize>,
+    name: &'static str,
+}
+
+impl<'a> View<'a> {
+    /// Sample `i` (sample 0 for a single sample, which broadcasts).
+    #[inline]
+    pub fn row(&self, i: usize) -> &'a [f64] {
         let i = if self.batch.is_some() { i } else { 0 };
         let start = i * self.width;
         self.data.get(start..start + self.width).unwrap_or(&[])
@@ -106,6 +159,64 @@ impl Rows {
     }
 }
 
+/// An argument as [`arg`] read it: float64 rows in C order stay in numpy's buffer (borrowed
+/// read-only for the call), anything else is copied into [`Rows`].
+pub enum Arg<'py> {
+    /// In numpy's buffer, row-major.
+    InPlace {
+        /// The array, borrowed read-only (numpy's borrow flags) for the call.
+        array: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        /// Numbers per sample.
+        width: usize,
+        /// `None` for one sample, `Some(T)` for a trajectory.
+        batch: Option<usize>,
+        /// The argument's name, for errors.
+        name: &'static str,
+    },
+    /// Copied.
+    Copied(Rows),
+}
+
+impl Arg<'_> {
+    /// The numbers as a [`View`].
+    #[inline]
+    pub fn view(&self) -> View<'_> {
+        match self {
+            Self::InPlace {
+                array,
+                width,
+                batch,
+                name,
+            } => View {
+                // `arg` made `InPlace` only for an array whose slice it could take.
+                data: array.as_slice().unwrap_or_default(),
+                width: *width,
+                batch: *batch,
+                name,
+            },
+            Self::Copied(rows) => rows.view(),
+        }
+    }
+
+    /// The numbers copied into [`Rows`].
+    fn into_rows(self) -> Rows {
+        match self {
+            Self::InPlace {
+                array,
+                width,
+                batch,
+                name,
+            } => Rows {
+                data: array.as_slice().map(<[f64]>::to_vec).unwrap_or_default(),
+                width,
+                batch,
+                name,
+            },
+            Self::Copied(rows) => rows,
+        }
+    }
+}
+
 /// `row` as an array of `N`, missing entries 0 (the rare case of [`Rows::arr`]).
 #[cold]
 fn padded<const N: usize>(row: &[f64]) -> [f64; N] {
@@ -122,27 +233,37 @@ fn shape_text(shape: &[usize]) -> String {
 }
 
 /// Reads argument `name` as `width` numbers per sample (see [`Width`]), row by row whatever
-/// the memory layout (C or Fortran order, strided, reversed, either byte order). Real numbers
-/// only: a bool, a complex number, a string or an object array is `zmp.InputError`, not
-/// silently converted (numpy would turn `True` into 1.0 and drop an imaginary part).
+/// the memory layout (C or Fortran order, strided, reversed, either byte order), into a
+/// copy: [`arg`], copied.
 pub fn rows(obj: &Bound<'_, PyAny>, width: Width, name: &'static str) -> PyResult<Rows> {
+    Ok(arg(obj, width, name)?.into_rows())
+}
+
+/// Reads argument `name` as `width` numbers per sample (see [`Width`]), row by row whatever
+/// the memory layout (C or Fortran order, strided, reversed, either byte order). A C-ordered
+/// float64 array in native byte order is read in place, not copied (at 100,000 samples the
+/// copies and the page faults of their fresh memory took about a third of a batch of
+/// `Leg.momentum_and_zmp`). Real numbers only: a bool, a complex number, a string or an
+/// object array is `zmp.InputError`, not silently converted (numpy would turn `True` into
+/// 1.0 and drop an imaginary part).
+pub fn arg<'py>(obj: &Bound<'py, PyAny>, width: Width, name: &'static str) -> PyResult<Arg<'py>> {
     if obj.is_instance_of::<PyBool>() {
         return Err(not_real(name, "a bool"));
     }
     // Fast paths for one state given as Python numbers (no numpy conversion).
     if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
         if let Ok(v) = obj.extract::<f64>() {
-            return shaped(vec![v], &[], width, name);
+            return shaped(vec![v], &[], width, name).map(Arg::Copied);
         }
     }
     if let Ok(seq) = obj.cast::<PyList>() {
         if let Some(v) = flat(seq.iter(), name)? {
-            return shaped(v, &[seq.len()], width, name);
+            return shaped(v, &[seq.len()], width, name).map(Arg::Copied);
         }
     }
     if let Ok(seq) = obj.cast::<PyTuple>() {
         if let Some(v) = flat(seq.iter(), name)? {
-            return shaped(v, &[seq.len()], width, name);
+            return shaped(v, &[seq.len()], width, name).map(Arg::Copied);
         }
     }
     let array = match obj.cast::<PyUntypedArray>() {
@@ -159,20 +280,26 @@ pub fn rows(obj: &Bound<'_, PyAny>, width: Width, name: &'static str) -> PyResul
         .extract::<PyArrayLikeDyn<'_, f64, AllowTypeChange>>()
         .map_err(|e| errors::input(format!("{name} could not be read as float64: {e}")))?;
     let shape = array.shape().to_vec();
-    // `as_array` is a view in the logical (row-major) order whatever the strides; its
-    // `as_slice` is `Some` only for a C-contiguous array (numpy's own `as_slice` also takes a
-    // Fortran-ordered one, in memory order: columns for rows).
+    // C order: memory order is the logical order (numpy's `as_slice` also takes a
+    // Fortran-ordered array, in memory order: columns for rows).
+    if array.is_c_contiguous() && array.as_slice().is_ok() {
+        let (width, batch) = shape_of(&shape, width, name)?;
+        return Ok(Arg::InPlace {
+            array,
+            width,
+            batch,
+            name,
+        });
+    }
+    // `as_array` is a view in the logical (row-major) order whatever the strides.
     let view = array.as_array();
-    let data: Vec<f64> = match view.as_slice() {
-        Some(slice) => slice.to_vec(),
-        // A fixed dimension: iterating an `IxDyn` view costs ~100 ns an element.
-        None => match shape.len() {
-            1 => to_vec(view.into_dimensionality::<Ix1>()),
-            2 => to_vec(view.into_dimensionality::<Ix2>()),
-            _ => Vec::new(), // refused by `shaped`, without copying
-        },
+    // A fixed dimension: iterating an `IxDyn` view costs ~100 ns an element.
+    let data: Vec<f64> = match shape.len() {
+        1 => to_vec(view.into_dimensionality::<Ix1>()),
+        2 => to_vec(view.into_dimensionality::<Ix2>()),
+        _ => Vec::new(), // refused by `shaped`, without copying
     };
-    shaped(data, &shape, width, name)
+    shaped(data, &shape, width, name).map(Arg::Copied)
 }
 
 /// The elements of a view in logical order (`[]` if it failed to take its dimension).
@@ -242,7 +369,18 @@ fn not_real(name: &str, what: &str) -> PyErr {
 
 /// Checks the shape of `data` against `width`.
 fn shaped(data: Vec<f64>, shape: &[usize], width: Width, name: &'static str) -> PyResult<Rows> {
-    let (w, batch) = match (width, shape) {
+    let (width, batch) = shape_of(shape, width, name)?;
+    Ok(Rows {
+        data,
+        width,
+        batch,
+        name,
+    })
+}
+
+/// `(numbers per sample, batch)` of an argument of `shape`, checked against `width`.
+fn shape_of(shape: &[usize], width: Width, name: &str) -> PyResult<(usize, Option<usize>)> {
+    Ok(match (width, shape) {
         (Width::Scalar | Width::Vector(1), []) => (1, None),
         (Width::Scalar, [t]) => (1, Some(*t)),
         (Width::Vector(n), [k]) if *k == n => (n, None),
@@ -263,18 +401,12 @@ fn shaped(data: Vec<f64>, shape: &[usize], width: Width, name: &'static str) -> 
                 }
             )));
         }
-    };
-    Ok(Rows {
-        data,
-        width: w,
-        batch,
-        name,
     })
 }
 
 /// The common batch size of arguments: single samples broadcast; two trajectories of
 /// different lengths raise `zmp.InputError`.
-pub fn broadcast(args: &[&Rows]) -> PyResult<Option<usize>> {
+pub fn broadcast(args: &[View]) -> PyResult<Option<usize>> {
     let mut found: Option<(usize, &'static str)> = None;
     for a in args {
         if let Some(t) = a.batch {

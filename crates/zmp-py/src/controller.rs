@@ -519,7 +519,7 @@ impl MomentumController {
             let qd = rows(qd, Width::Vector(n), "qd")?;
             let f = rows(corner_forces, Width::Vector(4), "corner_forces")?;
             let tau = self.torques(torques)?;
-            if broadcast(&[&q, &qd, &f, &tau])?.is_some() {
+            if broadcast(&[q.view(), qd.view(), f.view(), tau.view()])?.is_some() {
                 return Err(errors::input(
                     "step() takes one tick: q, qd of shape (n,) and corner_forces of shape (4,); use run() for a trajectory",
                 ));
@@ -555,7 +555,7 @@ impl MomentumController {
                 _ => Rows::single(&[0.0], "k_ref"),
             };
             let tau = self.torques(torques)?;
-            let t = match broadcast(&[&q, &qd, &f, &k, &tau])? {
+            let t = match broadcast(&[q.view(), qd.view(), f.view(), k.view(), tau.view()])? {
                 Some(t) if q.batch.is_some() && qd.batch.is_some() && f.batch.is_some() => t,
                 _ => {
                     return Err(errors::input(

@@ -27,10 +27,10 @@ impl Leg {
                 self.opt(Some(qd), "qd")?,
                 self.opt(Some(qdd), "qdd")?,
             );
-            let t = broadcast(&[&q, &qd, &qdd])?;
+            let t = broadcast(&[q.view(), qd.view(), qdd.view()])?;
             let n = self.chain.n();
             let data = any_n!(&self.chain, c => compute(py, t, n, |i, o| {
-                o.copy_from_slice(&inverse_dynamics(c, &joints(&q, &qd, &qdd, i)));
+                o.copy_from_slice(&inverse_dynamics(c, &joints(q.view(), qd.view(), qdd.view(), i)));
             }))?;
             output(py, t, &[n], data)
         })
@@ -51,7 +51,7 @@ impl Leg {
                 self.opt(Some(qd), "qd")?,
                 self.opt(Some(tau), "tau")?,
             );
-            let t = broadcast(&[&q, &qd, &tau])?;
+            let t = broadcast(&[q.view(), qd.view(), tau.view()])?;
             let n = self.chain.n();
             let data = any_n!(&self.chain, c => compute(py, t, n, |i, o| {
                 let r = forward_dynamics(c, &q.arr(i), &qd.arr(i), &tau.arr(i));

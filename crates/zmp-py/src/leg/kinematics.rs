@@ -20,7 +20,7 @@ impl Leg {
         qd: Rows,
         point: Rows,
     ) -> PyResult<Py<PyAny>> {
-        let t = broadcast(&[&q, &qd, &point])?;
+        let t = broadcast(&[q.view(), qd.view(), point.view()])?;
         let data = any_n!(&self.chain, c => compute(py, t, 1, |i, o| {
             let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)).with_rates(qd.arr(i)));
             let [px, pz] = point.arr::<2>(i);
@@ -49,12 +49,12 @@ impl Leg {
     ) -> PyResult<Bound<'py, PyDict>> {
         errors::guard(|| {
             let (q, qd, qdd) = (self.q(q)?, self.opt(qd, "qd")?, self.opt(qdd, "qdd")?);
-            let t = broadcast(&[&q, &qd, &qdd])?;
+            let t = broadcast(&[q.view(), qd.view(), qdd.view()])?;
             let n = self.chain.n();
             // Per link: joint (2), com (2), com_vel (2), com_acc (2), pitch, rate, acc.
             let per = 11;
             let data = any_n!(&self.chain, c => compute(py, t, n * per, |i, o| {
-                let s = forward_kinematics(c, &joints(&q, &qd, &qdd, i));
+                let s = forward_kinematics(c, &joints(q.view(), qd.view(), qdd.view(), i));
                 for (b, chunk) in s.links.iter().zip(o.chunks_exact_mut(per)) {
                     chunk.copy_from_slice(&[
                         b.joint.x, b.joint.z, b.com.x, b.com.z, b.com_vel.x, b.com_vel.z,
@@ -90,7 +90,7 @@ impl Leg {
     fn center_of_mass<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
         errors::guard(|| {
             let q = self.q(q)?;
-            let t = broadcast(&[&q])?;
+            let t = broadcast(&[q.view()])?;
             let data = any_n!(&self.chain, c => compute(py, t, 2, |i, o| {
                 let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)));
                 let p = center_of_mass(c, &s);
@@ -110,7 +110,7 @@ impl Leg {
     ) -> PyResult<Py<PyAny>> {
         errors::guard(|| {
             let (q, qd) = (self.q(q)?, self.opt(Some(qd), "qd")?);
-            let t = broadcast(&[&q, &qd])?;
+            let t = broadcast(&[q.view(), qd.view()])?;
             let data = any_n!(&self.chain, c => compute(py, t, 2, |i, o| {
                 let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)).with_rates(qd.arr(i)));
                 let p = linear_momentum(c, &s);
@@ -163,7 +163,7 @@ impl Leg {
     fn gravity_moment<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
         errors::guard(|| {
             let q = self.q(q)?;
-            let t = broadcast(&[&q])?;
+            let t = broadcast(&[q.view()])?;
             let data = any_n!(&self.chain, c => compute(py, t, 1, |i, o| {
                 let s = forward_kinematics(c, &JointState::at_rest(q.arr(i)));
                 o[0] = gravity_moment(c, &s);

@@ -21,7 +21,7 @@ use zmp_core::{
     ControllerSettings, Foot, JointState, Link, Sagittal, Sole, SolePoint, reference::DESKTOP_LEG,
 };
 
-use crate::arrays::{Rows, Width, output, rows};
+use crate::arrays::{Arg, Rows, View, Width, arg, output, rows};
 use crate::errors::{self, Kind};
 
 /// The dict format of the foot: `com` and the sole as sequences, not zmp-core's
@@ -125,7 +125,7 @@ impl From<&Link<f64>> for LinkDict {
 
 /// A state for forward kinematics.
 #[inline]
-fn joints<const N: usize>(q: &Rows, qd: &Rows, qdd: &Rows, i: usize) -> JointState<f64, N> {
+fn joints<const N: usize>(q: View, qd: View, qdd: View, i: usize) -> JointState<f64, N> {
     JointState {
         q: q.arr(i),
         qd: qd.arr(i),
@@ -169,6 +169,29 @@ impl Leg {
                 rows(v, Width::Vector(self.chain.n()), name)?.require_finite()
             }
             _ => Ok(Rows::zeros(self.chain.n(), name)),
+        }
+    }
+
+    /// [`Self::q`] read in place where numpy holds it as float64 rows in C order ([`arg`]).
+    fn q_in_place<'py>(&self, q: &Bound<'py, PyAny>) -> PyResult<Arg<'py>> {
+        let q = arg(q, Width::Vector(self.chain.n()), "q")?;
+        q.view().require_finite()?;
+        Ok(q)
+    }
+
+    /// [`Self::opt`] read in place where numpy holds it as float64 rows in C order ([`arg`]).
+    fn opt_in_place<'py>(
+        &self,
+        v: Option<&Bound<'py, PyAny>>,
+        name: &'static str,
+    ) -> PyResult<Arg<'py>> {
+        match v {
+            Some(v) if !v.is_none() => {
+                let v = arg(v, Width::Vector(self.chain.n()), name)?;
+                v.view().require_finite()?;
+                Ok(v)
+            }
+            _ => Ok(Arg::Copied(Rows::zeros(self.chain.n(), name))),
         }
     }
 

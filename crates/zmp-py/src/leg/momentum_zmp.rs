@@ -32,11 +32,16 @@ impl Leg {
             if !phi1.is_finite() {
                 return Err(errors::input("phi1 must be finite"));
             }
-            let (q, qd, qdd) = (self.q(q)?, self.opt(Some(qd), "qd")?, self.opt(qdd, "qdd")?);
-            let t = broadcast(&[&q, &qd, &qdd])?;
+            let (q, qd, qdd) = (
+                self.q_in_place(q)?,
+                self.opt_in_place(Some(qd), "qd")?,
+                self.opt_in_place(qdd, "qdd")?,
+            );
+            let (q, qd, qdd) = (q.view(), qd.view(), qdd.view());
+            let t = broadcast(&[q, qd, qdd])?;
             let psi = Sagittal::new(0.0, -phi1);
             let [k, p] = any_n!(&self.chain, c => compute_columns(py, t, |i| {
-                let s = forward_kinematics(c, &joints(&q, &qd, &qdd, i));
+                let s = forward_kinematics(c, &joints(q, qd, qdd, i));
                 [angular_momentum_about(c, &s, psi), zmp_from_motion(c, &s).unwrap_or(f64::NAN)]
             }))?;
             Ok((output(py, t, &[], k)?, output(py, t, &[], p)?))

@@ -30,9 +30,9 @@ impl Leg {
     ) -> PyResult<Py<PyAny>> {
         errors::guard(|| {
             let (q, qd, qdd) = (self.q(q)?, self.opt(qd, "qd")?, self.opt(qdd, "qdd")?);
-            let t = broadcast(&[&q, &qd, &qdd])?;
+            let t = broadcast(&[q.view(), qd.view(), qdd.view()])?;
             let data = any_n!(&self.chain, c => compute(py, t, 2, |i, o| {
-                let r = ground_reaction(c, &forward_kinematics(c, &joints(&q, &qd, &qdd, i)));
+                let r = ground_reaction(c, &forward_kinematics(c, &joints(q.view(), qd.view(), qdd.view(), i)));
                 o.copy_from_slice(&[r.tangential, r.normal]);
             }))?;
             output(py, t, &[2], data)
@@ -53,9 +53,9 @@ impl Leg {
     ) -> PyResult<Py<PyAny>> {
         errors::guard(|| {
             let (q, qd, qdd) = (self.q(q)?, self.opt(qd, "qd")?, self.opt(qdd, "qdd")?);
-            let t = broadcast(&[&q, &qd, &qdd])?;
+            let t = broadcast(&[q.view(), qd.view(), qdd.view()])?;
             let data = any_n!(&self.chain, c => compute(py, t, 1, |i, o| {
-                let s = forward_kinematics(c, &joints(&q, &qd, &qdd, i));
+                let s = forward_kinematics(c, &joints(q.view(), qd.view(), qdd.view(), i));
                 o[0] = zmp_from_motion(c, &s).unwrap_or(f64::NAN);
             }))?;
             output(py, t, &[], data)
@@ -81,7 +81,7 @@ impl Leg {
                 return Err(errors::input("min_normal_force must be finite"));
             }
             let foot = self.chain.foot();
-            let t = broadcast(&[&f])?;
+            let t = broadcast(&[f.view()])?;
             let data = compute(py, t, 3, |i, o| {
                 let v = match center_of_pressure(foot, &f.arr(i), min) {
                     CopReading::Loaded(c) => [c.x, c.y, c.normal_force],
@@ -119,7 +119,7 @@ impl Leg {
                 )));
             }
             let foot = self.chain.foot();
-            let t = broadcast(&[&n, &x, &y])?;
+            let t = broadcast(&[n.view(), x.view(), y.view()])?;
             let data = compute(py, t, 4, |i, o| {
                 o.copy_from_slice(&corner_forces_for(
                     foot,
@@ -150,7 +150,7 @@ impl Leg {
                 Self::scalar(normal, "normal")?,
             );
             let (foot, g) = (self.chain.foot(), self.chain.gravity());
-            let t = broadcast(&[&p, &ft, &fnn])?;
+            let t = broadcast(&[p.view(), ft.view(), fnn.view()])?;
             let data = compute(py, t, 1, |i, o| {
                 let r = GroundReaction {
                     tangential: ft.scalar(i),
@@ -186,7 +186,7 @@ impl Leg {
             if !phi1.is_finite() {
                 return Err(errors::input("phi1 must be finite"));
             }
-            let t = broadcast(&[&d, &ft, &fnn])?;
+            let t = broadcast(&[d.view(), ft.view(), fnn.view()])?;
             let data = compute(py, t, 1, |i, o| {
                 let r = GroundReaction {
                     tangential: ft.scalar(i),
@@ -221,7 +221,7 @@ impl Leg {
                 )));
             }
             let (foot, g) = (self.chain.foot(), self.chain.gravity());
-            let t = broadcast(&[&tau, &ft, &fnn])?;
+            let t = broadcast(&[tau.view(), ft.view(), fnn.view()])?;
             let data = compute(py, t, 1, |i, o| {
                 let r = GroundReaction {
                     tangential: ft.scalar(i),
