@@ -58,3 +58,25 @@ def test_bad_input_is_refused():
         leg.momentum_and_zmp([0, 0], [0, float("inf")])
     with pytest.raises(zmp.InputError, match="shape"):
         leg.momentum_and_zmp(np.zeros((3, 3)), np.zeros((3, 3)))
+
+
+def test_arrays_read_in_place_equal_copies_and_stay_unchanged():
+    # C-ordered float64 arrays are read in place (no copy), others are copied: the same
+    # bits either way, over several chunks of a released-interpreter batch, read-only arrays
+    # included, and the inputs are left as they were.
+    leg = zmp.Leg.desktop()
+    t = 3 * 4096 + 7
+    q, qd, qdd = random_states(leg, t, seed=8)
+    before = [a.copy() for a in (q, qd, qdd)]
+    for a in (q, qd, qdd):
+        a.flags.writeable = False
+    k, p = leg.momentum_and_zmp(q, qd, qdd)
+    kf, pf = leg.momentum_and_zmp(*(np.asfortranarray(a) for a in (q, qd, qdd)))
+    np.testing.assert_array_equal(k, kf)
+    np.testing.assert_array_equal(p, pf)
+    for a, b in zip((q, qd, qdd), before):
+        np.testing.assert_array_equal(a, b)
+    bad = qdd.copy()
+    bad[t - 2, 1] = np.nan
+    with pytest.raises(zmp.InputError, match=rf"qdd\[{t - 2}, 1\]"):
+        leg.momentum_and_zmp(q, qd, bad)
