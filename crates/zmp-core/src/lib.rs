@@ -52,6 +52,7 @@
 
 pub mod ankle;
 pub mod any;
+pub mod batch;
 pub mod controller;
 pub mod cop;
 pub mod dynamics;

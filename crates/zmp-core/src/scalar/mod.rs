@@ -7,6 +7,7 @@ mod sin_cos_f64;
 
 use sin_cos_f32::sin_cos_f32;
 use sin_cos_f64::sin_cos_f64;
+pub(crate) use sin_cos_f64::sin_cos_lanes;
 
 /// A real scalar: `f32` or `f64`.
 ///

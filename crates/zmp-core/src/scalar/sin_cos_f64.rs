@@ -45,6 +45,22 @@ pub fn sin_cos_f64(x: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos_f64`] of each of `L` lanes, bit for bit: the inline kernels on every lane (no
+/// branch between them, so the compiler can evaluate the lanes side by side in vector
+/// registers), then each lane outside their range (`|x| >= ~pi/4`, or tiny) computed again by
+/// [`sin_cos_f64`] itself.
+#[inline]
+pub(crate) fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
+    let mut sin = x.map(kernel_sin);
+    let mut cos = x.map(kernel_cos);
+    for ((&v, s), c) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+        if !(TINY..KERNEL_LIMIT).contains(&v.abs()) {
+            (*s, *c) = sin_cos_f64(v);
+        }
+    }
+    (sin, cos)
+}
+
 /// fdlibm's `__kernel_sin(x, 0, 0)` on `|x| <= ~pi/4` (its coefficients, shortest decimals).
 #[inline]
 fn kernel_sin(x: f64) -> f64 {
