@@ -489,23 +489,27 @@ pub fn output(
     Ok(array.into_pyarray(py).into_any().unbind())
 }
 
-/// Computes `K` numbers per sample for `batch` samples with `f(i)`, each number into its own
-/// column (`K` vectors of `T`, each an output array as it stands: no interleaved buffer to
-/// split), in [`chunked`] ranges like [`compute`].
-pub fn compute_columns<const K: usize, F>(
+/// Computes `K` numbers per sample for `batch` samples, `L` samples a call: `f(rows)` gives
+/// the `K` numbers of each of the `L` rows `rows` (lane `l` for row `rows[l]`), each number
+/// into its own column (`K` vectors of `T`, each an output array as it stands: no
+/// interleaved buffer to split), in [`chunked`] ranges like [`compute`]. A range's last call
+/// repeats its last row in the lanes past its end (their results are dropped).
+pub fn compute_columns<const K: usize, const L: usize, F>(
     py: Python<'_>,
     batch: Option<usize>,
     f: F,
 ) -> PyResult<[Vec<f64>; K]>
 where
-    F: Fn(usize) -> [f64; K] + Send + Sync,
+    F: Fn([usize; L]) -> [[f64; L]; K] + Send + Sync,
 {
     let t = batch.unwrap_or(1);
     let mut out: [Vec<f64>; K] = core::array::from_fn(|_| Vec::with_capacity(t));
     chunked(py, t, |range| {
-        for i in range {
-            for (column, v) in out.iter_mut().zip(f(i)) {
-                column.push(v);
+        for start in range.clone().step_by(L) {
+            let rows = core::array::from_fn(|l| (start + l).min(range.end - 1));
+            let used = (range.end - start).min(L);
+            for (column, v) in out.iter_mut().zip(f(rows)) {
+                column.extend_from_slice(v.get(..used).unwrap_or_default());
             }
         }
     })?;

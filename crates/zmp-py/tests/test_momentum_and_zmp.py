@@ -60,12 +60,13 @@ def test_bad_input_is_refused():
         leg.momentum_and_zmp(np.zeros((3, 3)), np.zeros((3, 3)))
 
 
-def test_arrays_read_in_place_equal_copies_and_stay_unchanged():
+@pytest.mark.parametrize("t", [1, 3, 3 * 4096 + 7])
+def test_arrays_read_in_place_equal_copies_and_stay_unchanged(t):
     # C-ordered float64 arrays are read in place (no copy), others are copied: the same
-    # bits either way, over several chunks of a released-interpreter batch, read-only arrays
-    # included, and the inputs are left as they were.
+    # bits either way, over several chunks of a released-interpreter batch (odd lengths: the
+    # samples computed side by side end with a partial group), read-only arrays included,
+    # and the inputs are left as they were.
     leg = zmp.Leg.desktop()
-    t = 3 * 4096 + 7
     q, qd, qdd = random_states(leg, t, seed=8)
     before = [a.copy() for a in (q, qd, qdd)]
     for a in (q, qd, qdd):
@@ -76,7 +77,9 @@ def test_arrays_read_in_place_equal_copies_and_stay_unchanged():
     np.testing.assert_array_equal(p, pf)
     for a, b in zip((q, qd, qdd), before):
         np.testing.assert_array_equal(a, b)
+    for i in (0, t - 1):
+        assert (k[i], p[i]) == leg.momentum_and_zmp(q[i], qd[i], qdd[i])
     bad = qdd.copy()
-    bad[t - 2, 1] = np.nan
-    with pytest.raises(zmp.InputError, match=rf"qdd\[{t - 2}, 1\]"):
+    bad[t - 1, 1] = np.nan
+    with pytest.raises(zmp.InputError, match=rf"qdd\[{t - 1}, 1\]"):
         leg.momentum_and_zmp(q, qd, bad)

@@ -1,15 +1,19 @@
 //! `zmp.Leg.momentum_and_zmp`: `K_Psi` (eq. 8) and the ZMP from motion (eqs. 3–4) of each
 //! sample from one forward kinematics, bit for bit what `angular_momentum` and `zmp` give
 //! separately (the positions and velocities of zmp-core's kinematics do not depend on the
-//! accelerations), at about half their combined cost.
+//! accelerations), at about half their combined cost. The samples are computed
+//! [`LANES`] at a time side by side (`zmp_core::batch`, bit for bit the scalar path).
 
 use pyo3::prelude::*;
-use zmp_core::reaction::zmp_from_motion;
-use zmp_core::{Sagittal, any_n, forward_kinematics, momentum::angular_momentum_about};
+use zmp_core::batch::momentum_and_zmp;
+use zmp_core::{Sagittal, any_n};
 
-use super::{Leg, joints};
+use super::Leg;
 use crate::arrays::{broadcast, compute_columns, output};
 use crate::errors;
+
+/// Samples computed side by side by `zmp_core::batch::momentum_and_zmp`.
+const LANES: usize = 2;
 
 #[pymethods]
 impl Leg {
@@ -40,9 +44,10 @@ impl Leg {
             let (q, qd, qdd) = (q.view(), qd.view(), qdd.view());
             let t = broadcast(&[q, qd, qdd])?;
             let psi = Sagittal::new(0.0, -phi1);
-            let [k, p] = any_n!(&self.chain, c => compute_columns(py, t, |i| {
-                let s = forward_kinematics(c, &joints(q, qd, qdd, i));
-                [angular_momentum_about(c, &s, psi), zmp_from_motion(c, &s).unwrap_or(f64::NAN)]
+            let [k, p] = any_n!(&self.chain, c => compute_columns(py, t, |rows: [usize; LANES]| {
+                let (q, qd, qdd) = (rows.map(|i| q.arr(i)), rows.map(|i| qd.arr(i)), rows.map(|i| qdd.arr(i)));
+                let (k, p) = momentum_and_zmp(c, &q, &qd, &qdd, psi);
+                [k, p]
             }))?;
             Ok((output(py, t, &[], k)?, output(py, t, &[], p)?))
         })
