@@ -296,7 +296,7 @@ mod tests {
         }
     }
 
-    /// Bit for bit the scalar path, for `L` = 1, 2, 3 and 4 lanes, on random chains of 1 to
+    /// Bit for bit the scalar path, for `L` = 1, 2, 3, 4, 8 and 16 lanes, on random chains of 1 to
     /// 6 links (and the desktop leg) and random states with edge cases mixed into the lanes:
     /// angles beyond the inline sine's range, zeros of both signs, lift-off (`F_N <= 0`, NaN),
     /// overflowing accelerations (infinite and NaN results).
@@ -347,6 +347,8 @@ mod tests {
             check::<N, 2>(chain, rng);
             check::<N, 3>(chain, rng);
             check::<N, 4>(chain, rng);
+            check::<N, 8>(chain, rng);
+            check::<N, 16>(chain, rng);
         }
         let rng = &mut Rng(0x9e37_79b9_7f4a_7c15);
         lanes(&DESKTOP_LEG, rng);

@@ -13,7 +13,7 @@ use crate::arrays::{broadcast, compute_columns, output};
 use crate::errors;
 
 /// Samples computed side by side by `zmp_core::batch::momentum_and_zmp`.
-const LANES: usize = 4;
+const LANES: usize = 8;
 
 #[pymethods]
 impl Leg {
