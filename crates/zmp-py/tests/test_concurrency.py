@@ -110,6 +110,10 @@ t = int(min(want * rate, 6e8 / bytes_per_row))
 expected = t / rate
 delay = 0.3
 sent = []
+# Python's own SIGINT handler, as a terminal's Ctrl-C finds it: a child of a process that
+# ignores SIGINT (a background job of a non-interactive shell) inherits the ignoring, and
+# Python then leaves it ignored.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 def fire():
     sent.append(time.perf_counter())
     os.kill(os.getpid(), signal.SIGINT)

@@ -224,10 +224,17 @@ def test_ctrl_c_interrupts_a_long_run(tmp_path):
         os.kill(os.getpid(), signal.SIGINT)
 
     log = tmp_path / "stopped.mcap"
-    threading.Thread(target=interrupt, daemon=True).start()
-    with pytest.raises(KeyboardInterrupt):
-        zmp.run_scenario(SCENARIO.replace("duration = 0.25", "duration = 600.0"),
-                         columns=["sim.time"], mcap=str(log))
+    # Python's own SIGINT handler, as a terminal's Ctrl-C finds it (pytest started from a
+    # process that ignores SIGINT, a background job of a non-interactive shell, inherits the
+    # ignoring); the previous one is put back after.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        threading.Thread(target=interrupt, daemon=True).start()
+        with pytest.raises(KeyboardInterrupt):
+            zmp.run_scenario(SCENARIO.replace("duration = 0.25", "duration = 600.0"),
+                             columns=["sim.time"], mcap=str(log))
+    finally:
+        signal.signal(signal.SIGINT, previous)
     latency = time.monotonic() - sent[0]
     # 10 ms between looks for a signal; the margin is for a loaded machine.
     assert latency < 0.5, f"{latency:.3f} s from SIGINT to KeyboardInterrupt"
