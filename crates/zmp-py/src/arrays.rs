@@ -201,18 +201,21 @@ impl Arg<'_> {
     /// The numbers copied into [`Rows`].
     fn into_rows(self) -> Rows {
         match self {
-            Self::InPlace {
-                array,
-                width,
-                batch,
-                name,
-            } => Rows {
-                data: array.as_slice().map(<[f64]>::to_vec).unwrap_or_default(),
-                width,
-                batch,
-                name,
-            },
             Self::Copied(rows) => rows,
+            in_place => {
+                let View {
+                    data,
+                    width,
+                    batch,
+                    name,
+                } = in_place.view();
+                Rows {
+                    data: data.to_vec(),
+                    width,
+                    batch,
+                    name,
+                }
+            }
         }
     }
 }
