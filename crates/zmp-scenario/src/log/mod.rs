@@ -18,6 +18,7 @@
 
 use std::{collections::BTreeMap, fs::File, path::Path};
 
+use serde::{Serialize, ser::SerializeMap};
 use serde_json::{Map, Value, json};
 use zmp_core::Status;
 use zmp_sim::{Event, Sample, SimConfig, signals};
@@ -120,6 +121,41 @@ impl Adder<'_> {
     }
 }
 
+/// The fields of `/controller_status` in key order (the order of a JSON object's keys in
+/// serde_json): a 0/1 integer per flag of [`Status::NAMED`] and `bits`, the raw bits.
+fn status_fields() -> Vec<(&'static str, Option<Status>)> {
+    let mut fields: Vec<_> = Status::NAMED
+        .iter()
+        .map(|&(flag, name)| (name, Some(flag)))
+        .chain([("bits", None)])
+        .collect();
+    fields.sort_by_key(|f| f.0);
+    fields
+}
+
+/// One tick's `/controller_status` message: every flag of `fields` as 0 or 1, `bits` as the
+/// raw bits.
+struct StatusMessage {
+    fields: Vec<(&'static str, Option<Status>)>,
+    status: Status,
+}
+
+impl Serialize for StatusMessage {
+    fn serialize<S: serde::Serializer>(
+        &self,
+        serializer: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.fields.len()))?;
+        for &(name, flag) in &self.fields {
+            match flag {
+                Some(flag) => map.serialize_entry(name, &u8::from(self.status.contains(flag)))?,
+                None => map.serialize_entry(name, &self.status.bits())?,
+            }
+        }
+        map.end()
+    }
+}
+
 fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
@@ -127,13 +163,17 @@ fn nanos(t: f64) -> u64 {
 /// An open log.
 pub struct Log {
     writer: mcap::Writer<File>,
-    /// `(topic, channel)` of each topic of the signal table.
-    channels: Vec<(&'static str, u16)>,
+    /// The channel and the message layout of each topic of the signal table.
+    channels: Vec<(u16, signals::Layout)>,
     /// The protobuf message of each channel (none in the JSON encoding).
     encoders: BTreeMap<u16, MessageDescriptor>,
     /// The model's joint names, in chain order.
     joint_names: Vec<String>,
     status: u16,
+    /// The fields of the status message in key order.
+    status_fields: Vec<(&'static str, Option<Status>)>,
+    /// The buffer a JSON message is serialized into (reused, tick after tick).
+    buffer: Vec<u8>,
     /// The channels of [`foxglove::CHANNELS`], in its order.
     events: u16,
     tf: u16,
@@ -197,10 +237,14 @@ impl Log {
             let message = format!("zmp.{}", proto::type_name(name));
             let schema = schema.to_string();
             let channel = add.channel(topic, name, &schema, Proto::Derived(&message))?;
-            channels.push((topic, channel));
+            let layout = signals::Layout::new(topic, &joint_names).map_err(|e| Error::Log {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?;
+            channels.push((channel, layout));
         }
-        let mut flags: Vec<&str> = Status::from_bits(u32::MAX).names().collect();
-        flags.push("bits");
+        let status_fields = status_fields();
+        let flags: Vec<&str> = status_fields.iter().map(|f| f.0).collect();
         let status = add.channel(
             STATUS_TOPIC,
             "controller_status",
@@ -275,6 +319,8 @@ impl Log {
             encoders,
             joint_names,
             status,
+            status_fields,
+            buffer: Vec::new(),
             events,
             tf,
             joint_states,
@@ -297,7 +343,30 @@ impl Log {
         mcap_error(&self.path, e)
     }
 
-    fn write(&mut self, channel: u16, time: f64, value: &Value) -> Result<()> {
+    /// Writes `message` on `channel` at `time`: its compact JSON (what `Value::to_string`
+    /// writes for the same object) or its protobuf encoding.
+    fn write(&mut self, channel: u16, time: f64, message: &impl Serialize) -> Result<()> {
+        let mut data = std::mem::take(&mut self.buffer);
+        data.clear();
+        let encoded = match self.encoders.get(&channel) {
+            None => serde_json::to_writer(&mut data, message).map_err(|e| e.to_string()),
+            Some(descriptor) => serde_json::to_value(message)
+                .map_err(|e| e.to_string())
+                .and_then(|value| proto::encode(&value, descriptor))
+                .map(|bytes| data = bytes),
+        };
+        let written = encoded
+            .map_err(|message| Error::Log {
+                path: self.path.clone(),
+                message,
+            })
+            .and_then(|()| self.put(channel, time, &data));
+        self.buffer = data;
+        written
+    }
+
+    /// Writes the encoded message `data` on `channel` at `time`.
+    fn put(&mut self, channel: u16, time: f64, data: &[u8]) -> Result<()> {
         self.sequence += 1;
         let header = mcap::records::MessageHeader {
             channel_id: channel,
@@ -305,14 +374,7 @@ impl Log {
             log_time: nanos(time),
             publish_time: nanos(time),
         };
-        let data = match self.encoders.get(&channel) {
-            None => value.to_string().into_bytes(),
-            Some(message) => proto::encode(value, message).map_err(|message| Error::Log {
-                path: self.path.clone(),
-                message,
-            })?,
-        };
-        let written = self.writer.write_to_known_channel(&header, &data);
+        let written = self.writer.write_to_known_channel(&header, data);
         match written {
             Ok(()) => Ok(()),
             Err(e) => {
@@ -332,20 +394,19 @@ impl Log {
         for e in events {
             self.write(self.events, e.time, &foxglove::log(e))?;
         }
-        for (topic, channel) in self.channels.clone() {
-            let msg = signals::message(topic, &self.joint_names, s).map_err(|e| Error::Log {
-                path: self.path.clone(),
-                message: e.to_string(),
-            })?;
-            self.write(channel, s.time, &msg)?;
-        }
-        let st = Status::from_bits(s.status);
-        let mut msg: Map<String, Value> = Status::from_bits(u32::MAX)
-            .names()
-            .map(|n| (n.to_owned(), json!(u8::from(st.names().any(|m| m == n)))))
-            .collect();
-        msg.insert("bits".into(), json!(s.status));
-        self.write(self.status, s.time, &Value::Object(msg))?;
+        let channels = std::mem::take(&mut self.channels);
+        let written = channels
+            .iter()
+            .try_for_each(|(channel, layout)| self.write(*channel, s.time, &layout.of(s)));
+        self.channels = channels;
+        written?;
+        let status = StatusMessage {
+            fields: std::mem::take(&mut self.status_fields),
+            status: Status::from_bits(s.status),
+        };
+        let written = self.write(self.status, s.time, &status);
+        self.status_fields = status.fields;
+        written?;
         if self.ticks % self.view_every == 0 {
             let tf = foxglove::frame_transforms(&self.foot, &self.frames, s);
             self.write(self.tf, s.time, &tf)?;
@@ -369,5 +430,30 @@ impl Log {
         }
         let done = self.writer.finish();
         done.map(drop).map_err(|e| self.err(e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_status_message_is_the_object_of_its_flags_and_bits() {
+        let fields = status_fields();
+        for bits in [0, 1, 0b101, 1 << 24, u32::MAX, 0x8000_0001] {
+            let status = Status::from_bits(bits);
+            // The object built key by key (serde_json sorts its keys).
+            let mut object = Map::new();
+            for (flag, name) in Status::NAMED {
+                object.insert(name.into(), json!(u8::from(status.contains(flag))));
+            }
+            object.insert("bits".into(), json!(bits));
+            let message = StatusMessage {
+                fields: fields.clone(),
+                status,
+            };
+            let written = serde_json::to_string(&message).unwrap();
+            assert_eq!(written, Value::Object(object).to_string(), "{bits:#x}");
+        }
     }
 }

@@ -40,7 +40,7 @@
 
 mod json;
 
-pub use json::{message, schema};
+pub use json::{Layout, Message, message, schema};
 
 use crate::sample::{JointSample, Sample};
 

@@ -249,3 +249,54 @@ fn a_column_reads_the_sample_field_it_names() {
     assert_eq!(kinds.len(), 3, "float, integer and boolean columns");
     assert_eq!(Kind::Integer.json_type(), "integer");
 }
+
+/// A sample whose values exercise the JSON writer: NaN and infinities (`null`), -0, huge
+/// and tiny floats, status bits beyond `i32`, a fallen flag.
+fn odd_sample() -> Sample {
+    let mut s = leg_sample();
+    s.momentum = f64::NAN;
+    s.momentum_true = f64::INFINITY;
+    s.cop_x_true = -0.0;
+    s.corner_raw = [f64::NEG_INFINITY, 1e300, -1e-300, 5e-324];
+    s.joints[1].angle = f64::NAN;
+    s.joints[0].rate = 0.1 + 0.2;
+    s.status = u32::MAX;
+    s.fallen = true;
+    s
+}
+
+#[test]
+fn a_layout_serializes_the_bytes_of_the_messages_value() {
+    // The log writes each message through its topic's layout, without the `Value`: the
+    // bytes must be those of the `Value` (whose object keys serde_json sorts), so the field
+    // order of the layout is the sorted one.
+    for joints in [
+        leg(),
+        leg3(),
+        names(&["ankle"]),
+        names(&["z", "a\"b", "ankle"]),
+    ] {
+        for sample in [leg_sample(), odd_sample(), Sample::default()] {
+            for topic in signals::topics() {
+                let layout = signals::Layout::new(topic, &joints).unwrap();
+                let direct = serde_json::to_string(&layout.of(&sample)).unwrap();
+                let value = signals::message(topic, &joints, &sample).unwrap();
+                assert_eq!(direct, value.to_string(), "{topic} {joints:?}");
+                // ...and the same object as the `Value` built another way, by serde_json.
+                let through = serde_json::to_value(layout.of(&sample)).unwrap();
+                assert_eq!(through, value, "{topic} {joints:?}");
+            }
+        }
+    }
+    let odd = odd_sample();
+    let m = signals::message("/momentum", &leg(), &odd).unwrap();
+    assert_eq!(m["estimate"], Value::Null, "a NaN is null");
+    assert_eq!(m["true"], Value::Null, "an infinity is null");
+    let m = signals::message("/sim", &leg(), &odd).unwrap();
+    assert_eq!(m["status"].as_u64(), Some(u64::from(u32::MAX)));
+    assert_eq!(m["fallen"], Value::Bool(true));
+    assert!(matches!(
+        signals::Layout::new("/nope", &leg()),
+        Err(SignalError::UnknownTopic { .. })
+    ));
+}
