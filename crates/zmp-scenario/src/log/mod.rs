@@ -346,20 +346,22 @@ impl Log {
     /// Writes `message` on `channel` at `time`: its compact JSON (what `Value::to_string`
     /// writes for the same object) or its protobuf encoding.
     fn write(&mut self, channel: u16, time: f64, message: &impl Serialize) -> Result<()> {
-        let mut data = std::mem::take(&mut self.buffer);
-        data.clear();
-        let encoded = match self.encoders.get(&channel) {
-            None => serde_json::to_writer(&mut data, message).map_err(|e| e.to_string()),
-            Some(descriptor) => serde_json::to_value(message)
+        let log_error = |message: String| Error::Log {
+            path: self.path.clone(),
+            message,
+        };
+        if let Some(descriptor) = self.encoders.get(&channel) {
+            let data = serde_json::to_value(message)
                 .map_err(|e| e.to_string())
                 .and_then(|value| proto::encode(&value, descriptor))
-                .map(|bytes| data = bytes),
-        };
-        let written = encoded
-            .map_err(|message| Error::Log {
-                path: self.path.clone(),
-                message,
-            })
+                .map_err(log_error)?;
+            return self.put(channel, time, &data);
+        }
+        // The JSON goes into the log's one buffer, reused message after message.
+        let mut data = std::mem::take(&mut self.buffer);
+        data.clear();
+        let written = serde_json::to_writer(&mut data, message)
+            .map_err(|e| log_error(e.to_string()))
             .and_then(|()| self.put(channel, time, &data));
         self.buffer = data;
         written
