@@ -31,6 +31,13 @@
 //! - **Timing.** One physics step (default 1 ms, 4 solver substeps) per control tick. Each
 //!   tick applies the torques commanded at the end of the tick before, steps, then reads the
 //!   sensors on the new state and computes the next command: one tick of delay, as on a robot.
+//! - **Integration.** Each substep moves the chain and solves the contacts and the joint
+//!   limits and friction; the chain's mass matrix and its gravity, coriolis and applied
+//!   forces are those of the step's first substep (as rapier's contact constraints' `M⁻¹·Jᵀ`
+//!   always were), the joints' viscous damping stays implicit at every substep, and the
+//!   bodies' velocities are those of the step's end (the vendored rapier's change 9,
+//!   `vendor/rapier3d-f64/PATCHES.md`; built against upstream rapier, the dynamics are rebuilt
+//!   at every substep).
 //! - **Gravity** is set to −z (REP-103; rapier's default is −y).
 //!
 //! ```no_run
