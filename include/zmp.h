@@ -34,150 +34,6 @@
 #define ZMP_MAX_LINKS 6
 
 /**
- * Status of a tick: nothing to report, the law was applied as computed.
- */
-#define ZMP_STATUS_OK 0
-
-/**
- * The wanted ZMP lay outside the sole minus its margin and was moved onto that edge.
- */
-#define ZMP_STATUS_CLAMPED (1 << 0)
-
-/**
- * The ankle torque exceeded its limit and was saturated.
- */
-#define ZMP_STATUS_SATURATED (1 << 1)
-
-/**
- * The total normal force was below the minimum: the foot is not (reliably) on the ground;
- * the ankle torque is the safe zero.
- */
-#define ZMP_STATUS_UNLOADED (1 << 2)
-
-/**
- * A joint angle or rate was not finite; the ankle torque is the safe zero.
- */
-#define ZMP_STATUS_INVALID_JOINT (1 << 3)
-
-/**
- * A corner force reading was not finite; the ankle torque is the safe zero.
- */
-#define ZMP_STATUS_INVALID_FORCE (1 << 4)
-
-/**
- * The momentum reference `K_ref` was not finite; the ankle torque is the safe zero.
- */
-#define ZMP_STATUS_INVALID_REFERENCE (1 << 5)
-
-/**
- * Finite but extreme inputs overflowed: each output that would not be finite is zero, and
- * the ankle torque is the safe zero.
- */
-#define ZMP_STATUS_OVERFLOW (1 << 6)
-
-/**
- * A joint torque of the input was not finite: the estimator predicted without the model
- * this tick. The law is still applied (not part of `ZMP_STATUS_INVALID`).
- */
-#define ZMP_STATUS_INVALID_TORQUE (1 << 7)
-
-/**
- * Fault detection: a loaded cell held a bit-identical reading for `stale_time` while another
- * cell's changed (stuck).
- */
-#define ZMP_STATUS_CELL_STUCK (1 << 8)
-
-/**
- * Fault detection: the two cells of a pair disagreed, or a cell changed by more than a
- * quarter of the weight in one tick (dead, biased, spiking, noisy); the model named the cell.
- */
-#define ZMP_STATUS_CELL_IMPLAUSIBLE (1 << 9)
-
-/**
- * Fault detection: a joint angle jumped beyond `max_angle_step`; absorbed as an offset.
- */
-#define ZMP_STATUS_ENCODER_JUMP (1 << 10)
-
-/**
- * Fault detection: a joint angle held while its rate said it moved; dead-reckoned.
- */
-#define ZMP_STATUS_ENCODER_STALE (1 << 11)
-
-/**
- * Fault detection: every reading was bit for bit the last tick's (a dropped tick); the last
- * output is repeated.
- */
-#define ZMP_STATUS_INPUT_REPEATED (1 << 12)
-
-/**
- * Fallback: a cell is excluded and its partner stands in for it. The law is applied.
- */
-#define ZMP_STATUS_CELLS_DEGRADED (1 << 13)
-
-/**
- * Fallback: both cells of a pair are excluded: `F_N` is the weight, the CoP from eq. (6).
- * The law is applied.
- */
-#define ZMP_STATUS_SAFE_MODE (1 << 14)
-
-/**
- * Fault detection: corner cell 0 is not believed this tick.
- */
-#define ZMP_STATUS_CELL0_EXCLUDED (1 << 16)
-
-/**
- * Fault detection: corner cell 1 is not believed this tick.
- */
-#define ZMP_STATUS_CELL1_EXCLUDED (1 << 17)
-
-/**
- * Fault detection: corner cell 2 is not believed this tick.
- */
-#define ZMP_STATUS_CELL2_EXCLUDED (1 << 18)
-
-/**
- * Fault detection: corner cell 3 is not believed this tick.
- */
-#define ZMP_STATUS_CELL3_EXCLUDED (1 << 19)
-
-/**
- * Fault detection: the encoder of joint 0 (the ankle) is not trusted this tick.
- */
-#define ZMP_STATUS_ENCODER0_DISTRUSTED (1 << 20)
-
-/**
- * Fault detection: the encoder of joint 1 is not trusted this tick.
- */
-#define ZMP_STATUS_ENCODER1_DISTRUSTED (1 << 21)
-
-/**
- * Fault detection: the encoder of joint 2 is not trusted this tick.
- */
-#define ZMP_STATUS_ENCODER2_DISTRUSTED (1 << 22)
-
-/**
- * Fault detection: the encoder of joint 3 is not trusted this tick.
- */
-#define ZMP_STATUS_ENCODER3_DISTRUSTED (1 << 23)
-
-/**
- * Fault detection: the encoder of joint 4 is not trusted this tick.
- */
-#define ZMP_STATUS_ENCODER4_DISTRUSTED (1 << 24)
-
-/**
- * Fault detection: the encoder of joint 5 is not trusted this tick.
- */
-#define ZMP_STATUS_ENCODER5_DISTRUSTED (1 << 25)
-
-/**
- * The flags that mean the law was not applied because an input the law needs was invalid
- * or overflowed (with `ZMP_STATUS_UNLOADED`, every flag for which the ankle torque is the
- * safe zero).
- */
-#define ZMP_STATUS_INVALID (((ZMP_STATUS_INVALID_JOINT | ZMP_STATUS_INVALID_FORCE) | ZMP_STATUS_INVALID_REFERENCE) | ZMP_STATUS_OVERFLOW)
-
-/**
  * Set by this C API only (zmp-core never sets bit 31): the tick was not run because the
  * controller was not initialised by a successful `zmp_controller_init` or the input was
  * null. Every output is zero, the ankle torque too.
@@ -364,6 +220,154 @@
  * Size of a `zmp_filter_state`, bytes.
  */
 #define ZMP_FILTER_STATE_SIZE 80
+
+/**
+ * Status of a tick: nothing to report, the law was applied as computed.
+ */
+#define ZMP_STATUS_OK 0
+
+/**
+ * The wanted ZMP lay outside the sole minus its margin and was moved onto that edge.
+ */
+#define ZMP_STATUS_CLAMPED (1 << 0)
+
+/**
+ * The ankle torque exceeded its limit and was saturated.
+ */
+#define ZMP_STATUS_SATURATED (1 << 1)
+
+/**
+ * The total normal force was below the minimum: the foot is not (reliably) on the ground.
+ */
+#define ZMP_STATUS_UNLOADED (1 << 2)
+
+/**
+ * A joint angle or rate was not finite.
+ */
+#define ZMP_STATUS_INVALID_JOINT (1 << 3)
+
+/**
+ * A corner force reading was not finite.
+ */
+#define ZMP_STATUS_INVALID_FORCE (1 << 4)
+
+/**
+ * The momentum reference `K_ref` was not finite.
+ */
+#define ZMP_STATUS_INVALID_REFERENCE (1 << 5)
+
+/**
+ * Finite but extreme inputs overflowed (a sum of cell forces, a moment, `K_Psi` from
+ * rates near the largest float, an angle sum, the `F_T` difference, the law's division
+ * by `F_N`): each output that would not be finite is zero, and the ankle torque is the
+ * safe zero.
+ */
+#define ZMP_STATUS_OVERFLOW (1 << 6)
+
+/**
+ * A joint torque of the input (the last hold's, read by the estimator) was not finite:
+ * the estimator predicted without the model that tick. The law is still applied, so
+ * this flag is not part of `Status::INVALID`.
+ */
+#define ZMP_STATUS_INVALID_TORQUE (1 << 7)
+
+/**
+ * Fault detection (`faults`): a loaded cell held a bit-identical reading for
+ * `stale_time` while another cell's changed (stuck).
+ */
+#define ZMP_STATUS_CELL_STUCK (1 << 8)
+
+/**
+ * Fault detection: the two cells of a pair disagreed beyond the tolerance (a dead,
+ * biased, spiking or noisy cell); the model named the faulty one.
+ */
+#define ZMP_STATUS_CELL_IMPLAUSIBLE (1 << 9)
+
+/**
+ * Fault detection: a joint angle jumped beyond `max_angle_step` in one tick; the jump
+ * was absorbed as an offset.
+ */
+#define ZMP_STATUS_ENCODER_JUMP (1 << 10)
+
+/**
+ * Fault detection: a joint angle held while its rate said it moved; it is dead-reckoned.
+ */
+#define ZMP_STATUS_ENCODER_STALE (1 << 11)
+
+/**
+ * Fault detection: every reading was bit for bit the last tick's (a dropped tick): the
+ * last output is repeated and nothing is updated.
+ */
+#define ZMP_STATUS_INPUT_REPEATED (1 << 12)
+
+/**
+ * Fallback: a cell is excluded and its partner stands in for it (`F_N` and the CoP from
+ * the other three). The law is applied.
+ */
+#define ZMP_STATUS_CELLS_DEGRADED (1 << 13)
+
+/**
+ * Fallback: both cells of a pair are excluded: `F_N` is the weight and the CoP comes
+ * from eq. (6) with the commanded torque. The law is applied.
+ */
+#define ZMP_STATUS_SAFE_MODE (1 << 14)
+
+/**
+ * Fault detection: corner cell 0 is not believed this tick.
+ */
+#define ZMP_STATUS_CELL0_EXCLUDED (1 << 16)
+
+/**
+ * Fault detection: corner cell 1 is not believed this tick.
+ */
+#define ZMP_STATUS_CELL1_EXCLUDED (1 << 17)
+
+/**
+ * Fault detection: corner cell 2 is not believed this tick.
+ */
+#define ZMP_STATUS_CELL2_EXCLUDED (1 << 18)
+
+/**
+ * Fault detection: corner cell 3 is not believed this tick.
+ */
+#define ZMP_STATUS_CELL3_EXCLUDED (1 << 19)
+
+/**
+ * Fault detection: the encoder of joint 0 (the ankle) is not trusted this tick.
+ */
+#define ZMP_STATUS_ENCODER0_DISTRUSTED (1 << 20)
+
+/**
+ * Fault detection: the encoder of joint 1 is not trusted this tick.
+ */
+#define ZMP_STATUS_ENCODER1_DISTRUSTED (1 << 21)
+
+/**
+ * Fault detection: the encoder of joint 2 is not trusted this tick.
+ */
+#define ZMP_STATUS_ENCODER2_DISTRUSTED (1 << 22)
+
+/**
+ * Fault detection: the encoder of joint 3 is not trusted this tick.
+ */
+#define ZMP_STATUS_ENCODER3_DISTRUSTED (1 << 23)
+
+/**
+ * Fault detection: the encoder of joint 4 is not trusted this tick.
+ */
+#define ZMP_STATUS_ENCODER4_DISTRUSTED (1 << 24)
+
+/**
+ * Fault detection: the encoder of joint 5 is not trusted this tick.
+ */
+#define ZMP_STATUS_ENCODER5_DISTRUSTED (1 << 25)
+
+/**
+ * The flags that mean the law was not applied because an input the law needs was invalid
+ * or overflowed (with `ZMP_STATUS_UNLOADED`, every flag for which the ankle torque is the
+ * safe zero).
+ */
+#define ZMP_STATUS_INVALID (((ZMP_STATUS_INVALID_JOINT | ZMP_STATUS_INVALID_FORCE) | ZMP_STATUS_INVALID_REFERENCE) | ZMP_STATUS_OVERFLOW)
 
 /**
  * A point or vector `(x, z)` of the sagittal plane, m (x forward, z up).
@@ -744,54 +748,68 @@ typedef struct zmp_input {
  */
 typedef struct zmp_output {
   /**
-   * Ankle torque to command (on the shank, about +y), after saturation, N m:
+   * Ankle torque to command (on the shank, about +y), after saturation:
    * `tau = m_0 g x_0 - phi1 F_T - F_N delta'` (eq. 6 with `phi1` for `h`).
+   * Unit: N m.
    */
   float ankle_torque;
   /**
-   * `K_Psi`, the angular momentum about `Psi` from the encoders (eq. 8), N m s.
+   * `K_Psi`, the angular momentum about `Psi` from the encoders (eq. 8; 0 if the encoders
+   * are invalid).
+   * Unit: N m s.
    */
   float momentum;
   /**
-   * Point P from the law before clamping, `delta'_law` (eq. 14), m.
+   * Point P from the law (eq. 14) before the sole clamp, `delta'_law`.
+   * Unit: m.
    */
   float delta_prime_law;
   /**
-   * Point P after clamping, `delta'`, m.
+   * Point P after the sole clamp, `delta'`.
+   * Unit: m.
    */
   float delta_prime;
   /**
-   * The ZMP on the ground the commanded torque produces (after clamp and saturation), m.
+   * The ZMP on the ground the commanded torque produces, after clamp and saturation
+   * (eqs. 5-6).
+   * Unit: m.
    */
   float zmp_command;
   /**
-   * Measured centre of pressure x, m (0 when unloaded or invalid).
+   * Measured centre of pressure x (0 when unloaded or invalid).
+   * Unit: m.
    */
   float cop_x;
   /**
-   * Measured centre of pressure y, m (0 when unloaded or invalid).
+   * Measured centre of pressure y (0 when unloaded or invalid).
+   * Unit: m.
    */
   float cop_y;
   /**
-   * Measured total normal force `F_N`, N (0 when invalid).
+   * Measured total normal force `F_N` (0 when invalid).
+   * Unit: N.
    */
   float normal_force;
   /**
-   * Estimated tangential force `F_T`, N.
+   * Estimated tangential force `F_T`.
+   * Unit: N.
    */
   float tangential_force;
   /**
-   * Gravity moment `G = g sum_i m_i x_i`, N m.
+   * Gravity moment `G = g sum_i m_i x_i` (eq. 12).
+   * Unit: N m.
    */
   float gravity_moment;
   /**
-   * The momentum reference the law followed, N m s: the input's `K_ref` plus the
-   * posture loop's term.
+   * The momentum reference the law followed: the input's `K_ref` plus the posture loop's
+   * term (0 when the reference or the encoders are invalid).
+   * Unit: N m s.
    */
   float momentum_reference;
   /**
-   * The disturbance observer's estimate of the unmodelled moment `d`, N m (0 without
-   * the observer).
+   * The disturbance observer's estimate of the unmodelled moment `d` in
+   * `dK/dt = G - F_N delta' + d` (0 without the observer).
+   * Unit: N m.
    */
   float disturbance;
   /**

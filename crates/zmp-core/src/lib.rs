@@ -74,7 +74,7 @@ mod status;
 
 pub use controller::{
     ConfigError, ControllerConfig, ControllerSettings, FilterState, JointEstimate,
-    MomentumController, TangentialForce, TickInput, TickOutput,
+    MomentumController, OutputSpec, TICK_OUTPUTS, TangentialForce, TickInput, TickOutput,
 };
 pub use cop::{Calibration, CenterOfPressure, CopReading};
 pub use estimator::{EstimatorConfig, JointFriction};
@@ -85,4 +85,4 @@ pub use observer::ObserverConfig;
 pub use posture::PostureConfig;
 pub use sagittal::{Sagittal, SolePoint};
 pub use scalar::Real;
-pub use status::Status;
+pub use status::{FlagSpec, Status};

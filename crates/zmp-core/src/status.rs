@@ -8,52 +8,116 @@
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Status(u32);
 
+/// One declaration of every status flag: its bit, its name (lower case; the C constant is
+/// `ZMP_STATUS_` and the Python member the name in upper case) and its documentation, from
+/// which the constants, [`Status::FLAGS`] and [`Status::NAMED`] follow here, and the C API's
+/// constants, the Python `zmp.Status` members and their documentation are generated
+/// (`tests/tick_io.rs` of the workspace checks them).
+macro_rules! status_flags {
+    (
+        flags { $( $(#[doc = $doc:literal])+ $name:ident = $bit:expr, $label:literal; )* }
+        sensors { $( $(#[doc = $sdoc:literal])+ $sflag:expr, $slabel:literal; )* }
+    ) => {
+        impl Status {
+            $( $(#[doc = $doc])+ pub const $name: Self = Self(1 << $bit); )*
+
+            /// Every flag with its name and documentation, in bit order.
+            pub const FLAGS: [FlagSpec; status_flags!(@count $($label)* $($slabel)*)] = [
+                $( FlagSpec { flag: Status::$name, name: $label, doc: concat!($($doc, "\n"),+) }, )*
+                $( FlagSpec { flag: $sflag, name: $slabel, doc: concat!($($sdoc, "\n"),+) }, )*
+            ];
+
+            /// Every flag with its name, in bit order ([`Status::FLAGS`] without the
+            /// documentation).
+            pub const NAMED: [(Status, &'static str); Self::FLAGS.len()] =
+                [$( (Status::$name, $label), )* $( ($sflag, $slabel), )*];
+        }
+    };
+    (@count $($label:literal)*) => { [$($label),*].len() };
+}
+
+/// A status flag as [`Status::FLAGS`] declares it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FlagSpec {
+    /// The flag.
+    pub flag: Status,
+    /// Its name, lower case (`"clamped"`).
+    pub name: &'static str,
+    /// Its documentation, one line of the declaration per line (each with a leading space).
+    pub doc: &'static str,
+}
+
+status_flags! {
+    flags {
+        /// The wanted ZMP lay outside the sole minus its margin and was moved onto that edge.
+        CLAMPED = 0, "clamped";
+        /// The ankle torque exceeded its limit and was saturated.
+        SATURATED = 1, "saturated";
+        /// The total normal force was below the minimum: the foot is not (reliably) on the ground.
+        UNLOADED = 2, "unloaded";
+        /// A joint angle or rate was not finite.
+        INVALID_JOINT = 3, "invalid_joint";
+        /// A corner force reading was not finite.
+        INVALID_FORCE = 4, "invalid_force";
+        /// The momentum reference `K_ref` was not finite.
+        INVALID_REFERENCE = 5, "invalid_reference";
+        /// Finite but extreme inputs overflowed (a sum of cell forces, a moment, `K_Psi` from
+        /// rates near the largest float, an angle sum, the `F_T` difference, the law's division
+        /// by `F_N`): each output that would not be finite is zero, and the ankle torque is the
+        /// safe zero.
+        OVERFLOW = 6, "overflow";
+        /// A joint torque of the input (the last hold's, read by the estimator) was not finite:
+        /// the estimator predicted without the model that tick. The law is still applied, so
+        /// this flag is not part of [`Status::INVALID`].
+        INVALID_TORQUE = 7, "invalid_torque";
+        /// Fault detection ([`faults`](crate::faults)): a loaded cell held a bit-identical reading for
+        /// `stale_time` while another cell's changed (stuck).
+        CELL_STUCK = 8, "cell_stuck";
+        /// Fault detection: the two cells of a pair disagreed beyond the tolerance (a dead,
+        /// biased, spiking or noisy cell); the model named the faulty one.
+        CELL_IMPLAUSIBLE = 9, "cell_implausible";
+        /// Fault detection: a joint angle jumped beyond `max_angle_step` in one tick; the jump
+        /// was absorbed as an offset.
+        ENCODER_JUMP = 10, "encoder_jump";
+        /// Fault detection: a joint angle held while its rate said it moved; it is dead-reckoned.
+        ENCODER_STALE = 11, "encoder_stale";
+        /// Fault detection: every reading was bit for bit the last tick's (a dropped tick): the
+        /// last output is repeated and nothing is updated.
+        INPUT_REPEATED = 12, "input_repeated";
+        /// Fallback: a cell is excluded and its partner stands in for it (`F_N` and the CoP from
+        /// the other three). The law is applied.
+        CELLS_DEGRADED = 13, "cells_degraded";
+        /// Fallback: both cells of a pair are excluded: `F_N` is the weight and the CoP comes
+        /// from eq. (6) with the commanded torque. The law is applied.
+        SAFE_MODE = 14, "safe_mode";
+    }
+    sensors {
+        /// Fault detection: corner cell 0 is not believed this tick.
+        Status::cell(0), "cell0_excluded";
+        /// Fault detection: corner cell 1 is not believed this tick.
+        Status::cell(1), "cell1_excluded";
+        /// Fault detection: corner cell 2 is not believed this tick.
+        Status::cell(2), "cell2_excluded";
+        /// Fault detection: corner cell 3 is not believed this tick.
+        Status::cell(3), "cell3_excluded";
+        /// Fault detection: the encoder of joint 0 (the ankle) is not trusted this tick.
+        Status::encoder(0), "encoder0_distrusted";
+        /// Fault detection: the encoder of joint 1 is not trusted this tick.
+        Status::encoder(1), "encoder1_distrusted";
+        /// Fault detection: the encoder of joint 2 is not trusted this tick.
+        Status::encoder(2), "encoder2_distrusted";
+        /// Fault detection: the encoder of joint 3 is not trusted this tick.
+        Status::encoder(3), "encoder3_distrusted";
+        /// Fault detection: the encoder of joint 4 is not trusted this tick.
+        Status::encoder(4), "encoder4_distrusted";
+        /// Fault detection: the encoder of joint 5 is not trusted this tick.
+        Status::encoder(5), "encoder5_distrusted";
+    }
+}
+
 impl Status {
     /// Nothing to report: the law was applied as computed.
     pub const OK: Self = Self(0);
-    /// The wanted ZMP lay outside the sole minus its margin and was moved onto that edge.
-    pub const CLAMPED: Self = Self(1);
-    /// The ankle torque exceeded its limit and was saturated.
-    pub const SATURATED: Self = Self(1 << 1);
-    /// The total normal force was below the minimum: the foot is not (reliably) on the ground.
-    pub const UNLOADED: Self = Self(1 << 2);
-    /// A joint angle or rate was not finite.
-    pub const INVALID_JOINT: Self = Self(1 << 3);
-    /// A corner force reading was not finite.
-    pub const INVALID_FORCE: Self = Self(1 << 4);
-    /// The momentum reference `K_ref` was not finite.
-    pub const INVALID_REFERENCE: Self = Self(1 << 5);
-
-    /// Finite but extreme inputs overflowed (a sum of cell forces, a moment, `K_Psi` from
-    /// rates near the largest float, an angle sum, the `F_T` difference, the law's division
-    /// by `F_N`): each output that would not be finite is zero, and the ankle torque is the
-    /// safe zero.
-    pub const OVERFLOW: Self = Self(1 << 6);
-    /// A joint torque of the input (the last hold's, read by the estimator) was not finite:
-    /// the estimator predicted without the model that tick. The law is still applied, so
-    /// this flag is not part of [`Status::INVALID`].
-    pub const INVALID_TORQUE: Self = Self(1 << 7);
-
-    /// Fault detection ([`crate::faults`]): a loaded cell held a bit-identical reading for
-    /// `stale_time` while another cell's changed (stuck).
-    pub const CELL_STUCK: Self = Self(1 << 8);
-    /// Fault detection: the two cells of a pair disagreed beyond the tolerance (a dead,
-    /// biased, spiking or noisy cell); the model named the faulty one.
-    pub const CELL_IMPLAUSIBLE: Self = Self(1 << 9);
-    /// Fault detection: a joint angle jumped beyond `max_angle_step` in one tick; the jump
-    /// was absorbed as an offset.
-    pub const ENCODER_JUMP: Self = Self(1 << 10);
-    /// Fault detection: a joint angle held while its rate said it moved; it is dead-reckoned.
-    pub const ENCODER_STALE: Self = Self(1 << 11);
-    /// Fault detection: every reading was bit for bit the last tick's (a dropped tick): the
-    /// last output is repeated and nothing is updated.
-    pub const INPUT_REPEATED: Self = Self(1 << 12);
-    /// Fallback: a cell is excluded and its partner stands in for it (`F_N` and the CoP from
-    /// the other three). The law is applied.
-    pub const CELLS_DEGRADED: Self = Self(1 << 13);
-    /// Fallback: both cells of a pair are excluded: `F_N` is the weight and the CoP comes
-    /// from eq. (6) with the commanded torque. The law is applied.
-    pub const SAFE_MODE: Self = Self(1 << 14);
 
     /// Bit of the first per-cell flag ([`Status::cell`]).
     const CELL_BIT: u32 = 16;
@@ -148,35 +212,6 @@ impl Status {
     pub fn remove(&mut self, other: Self) {
         self.0 &= !other.0;
     }
-
-    /// Every flag with its name, in bit order.
-    pub const NAMED: [(Status, &'static str); 25] = [
-        (Status::CLAMPED, "clamped"),
-        (Status::SATURATED, "saturated"),
-        (Status::UNLOADED, "unloaded"),
-        (Status::INVALID_JOINT, "invalid_joint"),
-        (Status::INVALID_FORCE, "invalid_force"),
-        (Status::INVALID_REFERENCE, "invalid_reference"),
-        (Status::OVERFLOW, "overflow"),
-        (Status::INVALID_TORQUE, "invalid_torque"),
-        (Status::CELL_STUCK, "cell_stuck"),
-        (Status::CELL_IMPLAUSIBLE, "cell_implausible"),
-        (Status::ENCODER_JUMP, "encoder_jump"),
-        (Status::ENCODER_STALE, "encoder_stale"),
-        (Status::INPUT_REPEATED, "input_repeated"),
-        (Status::CELLS_DEGRADED, "cells_degraded"),
-        (Status::SAFE_MODE, "safe_mode"),
-        (Status::cell(0), "cell0_excluded"),
-        (Status::cell(1), "cell1_excluded"),
-        (Status::cell(2), "cell2_excluded"),
-        (Status::cell(3), "cell3_excluded"),
-        (Status::encoder(0), "encoder0_distrusted"),
-        (Status::encoder(1), "encoder1_distrusted"),
-        (Status::encoder(2), "encoder2_distrusted"),
-        (Status::encoder(3), "encoder3_distrusted"),
-        (Status::encoder(4), "encoder4_distrusted"),
-        (Status::encoder(5), "encoder5_distrusted"),
-    ];
 
     /// The names of the set flags, in bit order.
     pub fn names(self) -> impl Iterator<Item = &'static str> {

@@ -46,7 +46,11 @@ fn header_is_current() {
 #[test]
 fn header_declares_the_whole_api() {
     let text = generate();
-    let src = std::fs::read_to_string(Path::new(MANIFEST).join("src/lib.rs")).expect("read");
+    // The crate's own sources and the generated module (src/tick_io.rs).
+    let src: String = ["src/lib.rs", "src/tick_io.rs"]
+        .iter()
+        .map(|f| std::fs::read_to_string(Path::new(MANIFEST).join(f)).expect("read"))
+        .collect();
     let mut names = Vec::new();
     for line in src.lines() {
         let line = line.trim_start();

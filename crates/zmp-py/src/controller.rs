@@ -1,19 +1,20 @@
 //! `zmp.MomentumController` (paper eq. 14 with gain k) and its per-tick `zmp.StepResult`.
 
 use pyo3::prelude::*;
-use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyDict, PyTuple, PyType};
+use pyo3::types::{PyDict, PyTuple};
 use serde::Deserialize;
 use zmp_core::any::{AnyChain, AnyController};
 use zmp_core::{
-    Calibration, ControllerConfig, ControllerSettings, MomentumController as Core, Status,
-    TangentialForce, TickInput, TickOutput, any_n,
+    Calibration, ControllerConfig, ControllerSettings, MomentumController as Core, TangentialForce,
+    TickInput, TickOutput, any_n,
 };
 
 use crate::arrays::{Rows, Width, broadcast, chunked, output, rows};
 use crate::errors::{self, Kind};
 use crate::leg::Leg;
 use crate::shared::{Guard, Shared};
+use crate::step_result::FIELDS;
+pub use crate::step_result::StepResult;
 
 fn tick<const N: usize>(
     c: &mut Core<f64, N>,
@@ -31,214 +32,6 @@ fn tick<const N: usize>(
         k_ref,
         torques: torques.arr(i),
     })
-}
-
-/// `bits` as a `zmp.Status` (the `enum.IntFlag` of `python/zmp/_status.py`, whose members
-/// a test holds equal to zmp-core's `Status::NAMED`).
-fn status_flags(py: Python<'_>, bits: u32) -> PyResult<Bound<'_, PyAny>> {
-    static STATUS: PyOnceLock<Py<PyType>> = PyOnceLock::new();
-    STATUS.import(py, "zmp._status", "Status")?.call1((bits,))
-}
-
-/// The names of the flags set in `bits`, in bit order.
-fn flag_names(bits: u32) -> Vec<&'static str> {
-    Status::from_bits(bits).names().collect()
-}
-
-/// What one controller tick computed (zmp-core's `TickOutput`). Every field is finite.
-///
-/// - `ankle_torque`: the torque to command on the shank, about +y, after saturation, N m.
-/// - `momentum`: the estimated K_Psi (eq. 8) from the encoders, N m s.
-/// - `delta_prime_law`, `delta_prime`: point P (eq. 11) from the law (eq. 14) before and after
-///   the sole clamp, m.
-/// - `zmp_command`: the ZMP on the ground the commanded torque produces, m.
-/// - `cop_x`, `cop_y`: the measured centre of pressure, m; `normal_force` F_N, N.
-/// - `tangential_force`: the estimated F_T, N; `gravity_moment`: g sum m_i x_i, N m.
-/// - `momentum_reference`: the K_ref the law followed (with the posture loop's term), N m s;
-///   `disturbance`: the observer's estimate of the unmodelled moment, N m.
-/// - `status`: the status bits as a `zmp.Status` (an `enum.IntFlag`, so an `int`: it
-///   compares, masks and pickles as the bits); `flags`: their names; `law_applied`.
-#[pyclass(frozen, module = "zmp", eq)]
-#[derive(Clone, Debug, PartialEq)]
-pub struct StepResult {
-    /// Ankle torque to command on the shank, about +y, after saturation, N m (eq. 6).
-    #[pyo3(get)]
-    ankle_torque: f64,
-    /// Estimated K_Psi from the encoders, N m s (eq. 8; 0 if the encoders are invalid).
-    #[pyo3(get)]
-    momentum: f64,
-    /// Point P from the law (eq. 14) before the sole clamp, delta'_law, m.
-    #[pyo3(get)]
-    delta_prime_law: f64,
-    /// Point P after the sole clamp, delta', m (eq. 11).
-    #[pyo3(get)]
-    delta_prime: f64,
-    /// The ZMP on the ground the commanded torque produces, m (eqs. 5-6).
-    #[pyo3(get)]
-    zmp_command: f64,
-    /// Measured centre of pressure x, m (0 when unloaded or invalid; Section 3).
-    #[pyo3(get)]
-    cop_x: f64,
-    /// Measured centre of pressure y, m (0 when unloaded or invalid).
-    #[pyo3(get)]
-    cop_y: f64,
-    /// Measured total normal force F_N, N (0 when invalid).
-    #[pyo3(get)]
-    normal_force: f64,
-    /// Estimated tangential force F_T, N.
-    #[pyo3(get)]
-    tangential_force: f64,
-    /// Gravity moment g sum_i m_i x_i, N m (eq. 12).
-    #[pyo3(get)]
-    gravity_moment: f64,
-    /// The momentum reference the law followed (K_ref plus the posture term), N m s.
-    #[pyo3(get)]
-    momentum_reference: f64,
-    /// The disturbance observer's estimate of the unmodelled moment, N m.
-    #[pyo3(get)]
-    disturbance: f64,
-    /// The status bits (read from Python as a `zmp.Status`).
-    status: u32,
-}
-
-impl From<TickOutput<f64>> for StepResult {
-    fn from(o: TickOutput<f64>) -> Self {
-        Self {
-            ankle_torque: o.ankle_torque,
-            momentum: o.momentum,
-            delta_prime_law: o.delta_prime_law,
-            delta_prime: o.delta_prime,
-            zmp_command: o.zmp_command,
-            cop_x: o.cop_x,
-            cop_y: o.cop_y,
-            normal_force: o.normal_force,
-            tangential_force: o.tangential_force,
-            gravity_moment: o.gravity_moment,
-            momentum_reference: o.momentum_reference,
-            disturbance: o.disturbance,
-            status: o.status.bits(),
-        }
-    }
-}
-
-/// The numeric outputs' names, zmp-core's order.
-const FIELDS: [&str; 12] = TickOutput::<f64>::NAMES;
-
-impl StepResult {
-    fn values(&self) -> [f64; 12] {
-        [
-            self.ankle_torque,
-            self.momentum,
-            self.delta_prime_law,
-            self.delta_prime,
-            self.zmp_command,
-            self.cop_x,
-            self.cop_y,
-            self.normal_force,
-            self.tangential_force,
-            self.gravity_moment,
-            self.momentum_reference,
-            self.disturbance,
-        ]
-    }
-}
-
-#[pymethods]
-impl StepResult {
-    #[new]
-    #[allow(clippy::too_many_arguments)]
-    fn py_new(
-        ankle_torque: f64,
-        momentum: f64,
-        delta_prime_law: f64,
-        delta_prime: f64,
-        zmp_command: f64,
-        cop_x: f64,
-        cop_y: f64,
-        normal_force: f64,
-        tangential_force: f64,
-        gravity_moment: f64,
-        momentum_reference: f64,
-        disturbance: f64,
-        status: &Bound<'_, PyAny>,
-    ) -> PyResult<Self> {
-        errors::guard(|| {
-            let status: u32 = errors::integer(status, "status", Kind::Input, 0..=u32::MAX)?;
-            Ok(Self {
-                ankle_torque,
-                momentum,
-                delta_prime_law,
-                delta_prime,
-                zmp_command,
-                cop_x,
-                cop_y,
-                normal_force,
-                tangential_force,
-                gravity_moment,
-                momentum_reference,
-                disturbance,
-                status: Status::from_bits(status).bits(),
-            })
-        })
-    }
-
-    /// The status flags of the tick, a `zmp.Status` (an `int`: compare or mask it as the bits).
-    #[getter]
-    fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        status_flags(py, self.status)
-    }
-
-    /// The names of the status flags set (e.g. `("clamped", "saturated")`); empty when OK.
-    #[getter]
-    fn flags(&self) -> Vec<&'static str> {
-        flag_names(self.status)
-    }
-
-    /// True if the law was applied (foot loaded, every input valid).
-    #[getter]
-    fn law_applied(&self) -> bool {
-        Status::from_bits(self.status).law_applied()
-    }
-
-    /// Every field as a dict (plus `flags`).
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        errors::guard(|| {
-            let d = PyDict::new(py);
-            for (k, v) in FIELDS.iter().zip(self.values()) {
-                d.set_item(*k, v)?;
-            }
-            d.set_item("status", status_flags(py, self.status)?)?;
-            d.set_item("flags", self.flags())?;
-            Ok(d)
-        })
-    }
-
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        errors::guard(|| {
-            let py = slf.py();
-            let s = slf.get();
-            let mut args: Vec<Bound<'py, PyAny>> = s
-                .values()
-                .iter()
-                .map(|v| pyo3::types::PyFloat::new(py, *v).into_any())
-                .collect();
-            args.push(pyo3::types::PyInt::new(py, s.status).into_any());
-            Ok((py.get_type::<Self>().into_any(), PyTuple::new(py, args)?))
-        })
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "StepResult(ankle_torque={}, momentum={}, zmp_command={}, normal_force={}, flags={:?})",
-            self.ankle_torque,
-            self.momentum,
-            self.zmp_command,
-            self.normal_force,
-            self.flags()
-        )
-    }
 }
 
 /// The momentum controller (paper Section 4, eq. 14 with gain k, our sign convention):

@@ -28,6 +28,7 @@ mod rig;
 mod shared;
 mod signals;
 mod sim;
+mod step_result;
 mod sweep;
 
 use pyo3::prelude::*;

@@ -1,5 +1,11 @@
 //! The momentum controller: the ZMP as the actuating signal of a loop on `K_Psi` (Section 4).
 //!
+//! Where things are: the tick as named stages in `tick.rs` (sense → screen → contact →
+//! estimate → reference → law → limit → observe, with the orderings that matter), the paper's
+//! law (eq. 14) and the sole and motor limits in `law.rs`, the one declaration of the tick's
+//! inputs and outputs in `io.rs` ([`for_tick_outputs!`](crate::for_tick_outputs)), the
+//! configuration in `config.rs`, the `F_T` source in `tangential.rs`.
+//!
 //! Each tick, from the joint encoders (angles, rates) and the four corner force sensors:
 //!
 //! 1. `K_Psi` (eq. 8) and the gravity moment `G = g sum_i m_i x_i` from the encoders;
@@ -64,26 +70,20 @@
 
 mod config;
 mod io;
+mod law;
 mod tangential;
+mod tick;
 
 pub use config::{ConfigError, ControllerConfig, ControllerSettings};
-pub use io::{TickInput, TickOutput};
+pub use io::{OutputSpec, TICK_OUTPUTS, TickInput, TickOutput};
 pub use tangential::TangentialForce;
 
 use config::validate_config;
 use tangential::TangentialEstimate;
 
 use crate::{
-    CenterOfPressure, Chain, CopReading, JointState, Real, Status,
-    ankle::ankle_torque_for_point_p_with,
-    cop::{calibrated_center_of_pressure, unloaded_below},
-    estimator::JointEstimator,
-    faults::FaultDetector,
-    forward_kinematics,
-    momentum::{angular_momentum_psi, gravity_moment, linear_momentum},
-    observer::DisturbanceObserver,
-    posture::posture_reference,
-    reaction::GroundReaction,
+    Chain, JointState, Real, Status, cop::unloaded_below, estimator::JointEstimator,
+    faults::FaultDetector, forward_kinematics, observer::DisturbanceObserver,
 };
 
 /// The state the controller carries from tick to tick: the `F_T` filter, the estimator's
@@ -206,30 +206,6 @@ impl<T: Real> Derived<T> {
 
 fn finite_all<T: Real>(values: &[T]) -> bool {
     crate::scalar::all_finite(values.iter().copied())
-}
-
-/// `value` clamped into `[lo, hi]`, with `flag` set in `status` if it was outside.
-#[inline]
-fn clamp_flagged<T: Real>(value: T, lo: T, hi: T, flag: Status, status: &mut Status) -> T {
-    if value < lo {
-        status.insert(flag);
-        lo
-    } else if value > hi {
-        status.insert(flag);
-        hi
-    } else {
-        value
-    }
-}
-
-/// `value` if finite; otherwise zero, with [`Status::OVERFLOW`] set in `status`.
-fn finite_or_zero<T: Real>(value: T, status: &mut Status) -> T {
-    if crate::scalar::all_finite([value]) {
-        value
-    } else {
-        status.insert(Status::OVERFLOW);
-        T::zero()
-    }
 }
 
 impl<T: Real, const N: usize> MomentumController<T, N> {
@@ -405,285 +381,5 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
             d.held = Some(out);
         }
         out
-    }
-
-    /// The tick but the dropped-tick check.
-    fn compute(&mut self, input: &TickInput<T, N>) -> TickOutput<T> {
-        let mut status = Status::OK;
-        let chain = &self.chain;
-        let cfg = &self.config;
-
-        let joints_ok = finite_all(&input.q) && finite_all(&input.qd);
-        if !joints_ok {
-            status.insert(Status::INVALID_JOINT);
-        }
-        // Only the estimator reads the commanded torques (the fault screen checks its own).
-        let torques_ok = self.estimator.is_some() && finite_all(&input.torques);
-        if !torques_ok && self.estimator.is_some() {
-            status.insert(Status::INVALID_TORQUE);
-        }
-        if !input.k_ref.is_finite() {
-            status.insert(Status::INVALID_REFERENCE);
-        }
-        let foot_moment = self.derived.foot_moment;
-        let (mut q_in, mut qd_in) = (input.q, input.qd);
-        let forces = cfg.calibration.apply_finite(&input.corner_forces);
-        let mut cop = match &forces {
-            Some(f) => calibrated_center_of_pressure(&chain.foot, f, self.derived.unloaded_below),
-            None => CopReading::Invalid,
-        };
-        if let (Some(d), Some(forces)) = (self.faults.as_mut(), &forces) {
-            // Only a loaded foot's cells are judged: readings that overflow are flagged as
-            // such, and an unloaded foot stays unloaded whatever the cells' history.
-            if joints_ok && matches!(cop, CopReading::Loaded(_)) {
-                // The first moment eq. (6) expects, sum f x = m_0 g x_0 - phi1 F_T - tau_0,
-                // with the last tick's F_T and the torque commanded over the hold.
-                let ft = d.held.as_ref().map_or(T::zero(), |o| o.tangential_force);
-                let moment = input
-                    .torques
-                    .first()
-                    .filter(|t| t.is_finite())
-                    .map(|t| foot_moment - cfg.phi1 * ft - *t);
-                let s = d.screen(
-                    &input.q,
-                    &input.qd,
-                    &input.corner_forces,
-                    forces,
-                    moment,
-                    &mut status,
-                );
-                (q_in, qd_in) = (s.q, s.qd);
-                cop = match s.safe {
-                    Some((x, normal_force)) => CopReading::Loaded(CenterOfPressure {
-                        x,
-                        y: T::zero(),
-                        normal_force,
-                    }),
-                    None => match s.forces {
-                        Some(used) => calibrated_center_of_pressure(
-                            &chain.foot,
-                            &used,
-                            self.derived.unloaded_below,
-                        ),
-                        None => cop,
-                    },
-                };
-            }
-        }
-        let z = T::zero();
-        let (cop_x, cop_y, normal_force) = match cop {
-            CopReading::Loaded(c) => (c.x, c.y, c.normal_force),
-            CopReading::Unloaded { normal_force } => {
-                status.insert(Status::UNLOADED);
-                (z, z, normal_force)
-            }
-            // Finite readings that the calibration, the sum or the moments overflowed.
-            CopReading::Invalid if finite_all(&input.corner_forces) => {
-                status.insert(Status::OVERFLOW);
-                (z, z, z)
-            }
-            CopReading::Invalid => {
-                status.insert(Status::INVALID_FORCE);
-                (z, z, z)
-            }
-        };
-        // The outputs measured from the cells; the rest is assembled at each return (one
-        // store per field, not a zeroed output filled in).
-        let measured = TickOutput {
-            cop_x,
-            cop_y,
-            normal_force,
-            ..TickOutput::safe(status)
-        };
-        if !joints_ok {
-            self.forget_motion();
-            return measured;
-        }
-
-        // The joint state: the encoders as they come, or the estimator's.
-        let (mut q, mut qd) = (q_in, qd_in);
-        let torques = torques_ok.then_some(&input.torques);
-        if let Some(e) = self.estimator.as_mut() {
-            match e.update(&q_in, &qd_in, torques, cfg.dt) {
-                Some(estimate) => (q, qd) = estimate,
-                None => status.insert(Status::OVERFLOW),
-            }
-        }
-        self.joints = (q, qd);
-        // The estimator's model (`M`, `b`) needs the centripetal accelerations; `K_Psi`, `G`
-        // and `P_x` need only positions and velocities.
-        let state = if self.estimator.is_some() {
-            forward_kinematics(chain, &JointState::at_rest(q).with_rates(qd))
-        } else {
-            crate::kinematics::forward_velocities(chain, &q, &qd)
-        };
-        // `F_T = f0 + c tau_0` from the model (TangentialForce::Model).
-        let mut model_tangential = None;
-        if let Some(e) = self.estimator.as_mut() {
-            e.set_model(chain, &state, &qd);
-            if cfg.tangential_force == TangentialForce::Model {
-                let held = torques.copied().unwrap_or([T::zero(); N]);
-                model_tangential = e
-                    .tangential_model(chain, &state, &held)
-                    .map(|fc| (fc, held));
-            }
-        }
-        let momentum = angular_momentum_psi(chain, &state, cfg.phi1);
-        let gravity = gravity_moment(chain, &state);
-        let momentum_x = linear_momentum(chain, &state).x;
-        let tangential = match cfg.tangential_force {
-            TangentialForce::Zero => Some(T::zero()),
-            TangentialForce::MomentumDerivative { .. } => {
-                self.tangential.update(momentum_x, self.inv_dt)
-            }
-            // Reported at the last hold's ankle torque; the law re-solves it with its own.
-            TangentialForce::Model => model_tangential.and_then(|((f0, c), held)| {
-                let ft = f0 + c * held.first().copied().unwrap_or(T::zero());
-                ft.is_finite().then_some(ft)
-            }),
-        };
-        // One test for both in the common tick.
-        let (momentum_out, gravity_out) = if finite_all(&[momentum, gravity]) {
-            (momentum, gravity)
-        } else {
-            (
-                finite_or_zero(momentum, &mut status),
-                finite_or_zero(gravity, &mut status),
-            )
-        };
-        let tangential_out = tangential.unwrap_or_else(|| {
-            status.insert(Status::OVERFLOW);
-            T::zero()
-        });
-        let k_ref = match cfg.posture {
-            Some(p) if input.k_ref.is_finite() => {
-                let com = crate::momentum::center_of_mass(chain, &state);
-                let (mass, rate) = (self.derived.total_mass, self.derived.posture_rate);
-                posture_reference(input.k_ref, mass, com, cfg.phi1, p.x_ref, rate)
-            }
-            _ => input.k_ref,
-        };
-        let momentum_reference = if input.k_ref.is_finite() {
-            finite_or_zero(k_ref, &mut status)
-        } else {
-            T::zero()
-        };
-        // The outputs of a tick whose law is not applied, with the tangential force given.
-        let unapplied = |status: Status, tangential_force: T| TickOutput {
-            momentum: momentum_out,
-            gravity_moment: gravity_out,
-            tangential_force,
-            momentum_reference,
-            status,
-            ..measured
-        };
-        if !status.law_applied() {
-            if let Some((o, _)) = self.observer.as_mut() {
-                *o = DisturbanceObserver::new();
-            }
-            return unapplied(status, tangential_out);
-        }
-        let disturbance = match self.observer.as_mut() {
-            Some((o, a)) => match o.update(momentum, self.inv_dt, *a, cfg.torque_limit) {
-                Some(d) => d,
-                None => {
-                    status.insert(Status::OVERFLOW);
-                    T::zero()
-                }
-            },
-            None => T::zero(),
-        };
-
-        let normal = normal_force;
-        // The law (eq. 14), the shift `(phi1 - h) F_T / F_N` and a saturated torque's ZMP
-        // each divide by `F_N`: one division, known from the cells long before the law's
-        // numerator (which waits on the kinematics), and a product in each, so no division
-        // sits on the chain from the encoders to the torque (a product may differ from the
-        // quotient in the last bit). A loaded `F_N` is at least the unloaded threshold (the
-        // smallest normal f32 or more) or, in the fault detector's safe mode, the weight; an
-        // extreme one still ends in the finiteness test below, as the quotients did.
-        let inv_normal = T::one() / normal;
-        // The torque is held for one tick while the body moves on and gravity's moment
-        // drifts at dG/dt = g P_x. The law uses its mean over the hold, G + g P_x dt / 2;
-        // with G alone the loop settles off K_ref by about g dt / (2 z_com) K_ref.
-        let gravity_hold = gravity + momentum_x * self.derived.half_hold_gravity;
-        let delta_law =
-            (gravity_hold + disturbance + cfg.gain * (momentum - momentum_reference)) * inv_normal;
-        let tangential = match model_tangential {
-            // eq. (6) at the law's point, tau = m_0 g x_0 - phi1 F_T - F_N delta', with
-            // F_T = f0 + c tau: tau = (m_0 g x_0 - phi1 f0 - F_N delta') / (1 + phi1 c).
-            Some(((f0, c), _)) => {
-                let torque =
-                    (foot_moment - cfg.phi1 * f0 - normal * delta_law) / (T::one() + cfg.phi1 * c);
-                let ft = f0 + c * torque;
-                if ft.is_finite() { ft } else { tangential_out }
-            }
-            None => tangential_out,
-        };
-        let reaction = GroundReaction { tangential, normal };
-        let shift = self.derived.psi_below_sole * tangential * inv_normal;
-        let (lo, hi) = self.derived.zmp_range;
-        let zmp_law = delta_law + shift;
-        // Each clamp flags itself from its own comparisons (a NaN passes unflagged: the
-        // finiteness test below then withholds the law).
-        let zmp = clamp_flagged(zmp_law, lo, hi, Status::CLAMPED, &mut status);
-        let delta = zmp - shift;
-        let raw_torque = ankle_torque_for_point_p_with(foot_moment, reaction, delta, cfg.phi1);
-        // The ZMP the saturated torque puts on the ground, `zmp + (tau_raw - tau) / F_N`; the
-        // excess is zero unless saturated, and `zmp + 0 (1 / F_N)` is `zmp + 0`, so the
-        // product is skipped in the common tick to the same bits.
-        let limit = cfg.torque_limit;
-        let (torque, zmp_command) = if raw_torque < -limit {
-            status.insert(Status::SATURATED);
-            (-limit, zmp + (raw_torque - -limit) * inv_normal)
-        } else if raw_torque > limit {
-            status.insert(Status::SATURATED);
-            (limit, zmp + (raw_torque - limit) * inv_normal)
-        } else {
-            (raw_torque, zmp + T::zero())
-        };
-
-        // In the order they are ready (the test's sum is a chain; its answer is the same in
-        // any order), the torque, the end of the tick's longest chain, last.
-        let all_finite = finite_all(&[delta_law, zmp_command, delta, torque]);
-        if !all_finite || !status.law_applied() {
-            // Only extreme (finite) inputs get here, e.g. a `K_ref` of 1e38 N m s in f32 or a
-            // gravity moment over a subnormal `F_N`; no combination of them may command a
-            // non-finite torque. The law is not applied, so it neither clamped nor saturated.
-            status.insert(Status::OVERFLOW);
-            status.remove(Status::CLAMPED | Status::SATURATED);
-            if let Some((o, _)) = self.observer.as_mut() {
-                *o = DisturbanceObserver::new();
-            }
-            return unapplied(status, tangential);
-        }
-        let mut disturbance_out = T::zero();
-        if let Some((o, _)) = self.observer.as_mut() {
-            // The rate the model predicts under the torque commanded: G - F_N delta'_actual,
-            // with F_N delta'_actual = m_0 g x_0 - phi1 F_T - tau (eq. 6).
-            let moment = foot_moment - cfg.phi1 * tangential - torque;
-            let rate = gravity_hold - moment;
-            if rate.is_finite() {
-                o.record(momentum, rate);
-            } else {
-                *o = DisturbanceObserver::new();
-            }
-            disturbance_out = disturbance;
-        }
-        TickOutput {
-            ankle_torque: torque,
-            momentum: momentum_out,
-            delta_prime_law: delta_law,
-            delta_prime: delta,
-            zmp_command,
-            cop_x,
-            cop_y,
-            normal_force,
-            tangential_force: tangential,
-            gravity_moment: gravity_out,
-            momentum_reference,
-            disturbance: disturbance_out,
-            status,
-        }
     }
 }

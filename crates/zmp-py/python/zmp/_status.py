@@ -30,37 +30,49 @@ class Status(enum.IntFlag):
     are kept (and named by nothing), as in zmp-core.
     """
 
+    # <generated: status flags> (tests/tick_io.rs, from zmp-core's Status::FLAGS)
     #: Nothing to report: the law was applied as computed.
     OK = 0
-    #: The wanted ZMP lay outside the sole less its margin and was moved onto that edge.
+    #: The wanted ZMP lay outside the sole minus its margin and was moved onto that edge.
     CLAMPED = 1 << 0
     #: The ankle torque exceeded its limit and was saturated.
     SATURATED = 1 << 1
-    #: The total normal force was below the minimum: the foot is not (reliably) loaded.
+    #: The total normal force was below the minimum: the foot is not (reliably) on the ground.
     UNLOADED = 1 << 2
     #: A joint angle or rate was not finite.
     INVALID_JOINT = 1 << 3
     #: A corner force reading was not finite.
     INVALID_FORCE = 1 << 4
-    #: The momentum reference K_ref was not finite.
+    #: The momentum reference ``K_ref`` was not finite.
     INVALID_REFERENCE = 1 << 5
-    #: Finite but extreme inputs overflowed; the ankle torque is the safe zero.
+    #: Finite but extreme inputs overflowed (a sum of cell forces, a moment, ``K_Psi`` from
+    #: rates near the largest float, an angle sum, the ``F_T`` difference, the law's division
+    #: by ``F_N``): each output that would not be finite is zero, and the ankle torque is the
+    #: safe zero.
     OVERFLOW = 1 << 6
-    #: A joint torque of the input was not finite (the estimator predicted without its model).
+    #: A joint torque of the input (the last hold's, read by the estimator) was not finite:
+    #: the estimator predicted without the model that tick. The law is still applied, so
+    #: this flag is not part of ``Status::INVALID``.
     INVALID_TORQUE = 1 << 7
-    #: Fault detection: a loaded cell held a bit-identical reading for ``stale_time``.
+    #: Fault detection (``faults``): a loaded cell held a bit-identical reading for
+    #: ``stale_time`` while another cell's changed (stuck).
     CELL_STUCK = 1 << 8
-    #: Fault detection: the two cells of a pair disagreed beyond the tolerance.
+    #: Fault detection: the two cells of a pair disagreed beyond the tolerance (a dead,
+    #: biased, spiking or noisy cell); the model named the faulty one.
     CELL_IMPLAUSIBLE = 1 << 9
-    #: Fault detection: a joint angle jumped beyond ``max_angle_step`` in one tick.
+    #: Fault detection: a joint angle jumped beyond ``max_angle_step`` in one tick; the jump
+    #: was absorbed as an offset.
     ENCODER_JUMP = 1 << 10
-    #: Fault detection: a joint angle held while its rate said it moved (dead-reckoned).
+    #: Fault detection: a joint angle held while its rate said it moved; it is dead-reckoned.
     ENCODER_STALE = 1 << 11
-    #: Fault detection: every reading was bit for bit the last tick's (a dropped tick).
+    #: Fault detection: every reading was bit for bit the last tick's (a dropped tick): the
+    #: last output is repeated and nothing is updated.
     INPUT_REPEATED = 1 << 12
-    #: Fallback: a cell is excluded and its partner stands in for it.
+    #: Fallback: a cell is excluded and its partner stands in for it (``F_N`` and the CoP from
+    #: the other three). The law is applied.
     CELLS_DEGRADED = 1 << 13
-    #: Fallback: both cells of a pair are excluded (F_N is the weight).
+    #: Fallback: both cells of a pair are excluded: ``F_N`` is the weight and the CoP comes
+    #: from eq. (6) with the commanded torque. The law is applied.
     SAFE_MODE = 1 << 14
     #: Fault detection: corner cell 0 is not believed this tick.
     CELL0_EXCLUDED = 1 << 16
@@ -82,3 +94,4 @@ class Status(enum.IntFlag):
     ENCODER4_DISTRUSTED = 1 << 24
     #: Fault detection: the encoder of joint 5 is not trusted this tick.
     ENCODER5_DISTRUSTED = 1 << 25
+    # </generated: status flags>

@@ -269,6 +269,7 @@ class StepResult:
     """One controller tick (eq. 14): torque (N m), K estimate (N m s), point P and ZMP
     command (m), CoP (m), F_N and F_T (N), gravity moment (N m), status bits and names."""
 
+    # <generated: step result> (tests/tick_io.rs, from zmp-core's TickOutput::FIELDS)
     def __new__(
         cls,
         ankle_torque: float,
@@ -287,29 +288,42 @@ class StepResult:
     ) -> StepResult:
         """The result of these values (what unpickling calls); ``status`` an int of 32 bits."""
     @property
-    def ankle_torque(self) -> float: ...
+    def ankle_torque(self) -> float:
+        """Ankle torque to command (on the shank, about +y), after saturation: ``tau = m_0 g x_0 - phi1 F_T - F_N delta'`` (eq. 6 with ``phi1`` for ``h``). Unit: N m."""
     @property
-    def momentum(self) -> float: ...
+    def momentum(self) -> float:
+        """``K_Psi``, the angular momentum about ``Psi`` from the encoders (eq. 8; 0 if the encoders are invalid). Unit: N m s."""
     @property
-    def delta_prime_law(self) -> float: ...
+    def delta_prime_law(self) -> float:
+        """Point P from the law (eq. 14) before the sole clamp, ``delta'_law``. Unit: m."""
     @property
-    def delta_prime(self) -> float: ...
+    def delta_prime(self) -> float:
+        """Point P after the sole clamp, ``delta'``. Unit: m."""
     @property
-    def zmp_command(self) -> float: ...
+    def zmp_command(self) -> float:
+        """The ZMP on the ground the commanded torque produces, after clamp and saturation (eqs. 5-6). Unit: m."""
     @property
-    def cop_x(self) -> float: ...
+    def cop_x(self) -> float:
+        """Measured centre of pressure x (0 when unloaded or invalid). Unit: m."""
     @property
-    def cop_y(self) -> float: ...
+    def cop_y(self) -> float:
+        """Measured centre of pressure y (0 when unloaded or invalid). Unit: m."""
     @property
-    def normal_force(self) -> float: ...
+    def normal_force(self) -> float:
+        """Measured total normal force ``F_N`` (0 when invalid). Unit: N."""
     @property
-    def tangential_force(self) -> float: ...
+    def tangential_force(self) -> float:
+        """Estimated tangential force ``F_T``. Unit: N."""
     @property
-    def gravity_moment(self) -> float: ...
+    def gravity_moment(self) -> float:
+        """Gravity moment ``G = g sum_i m_i x_i`` (eq. 12). Unit: N m."""
     @property
-    def momentum_reference(self) -> float: ...
+    def momentum_reference(self) -> float:
+        """The momentum reference the law followed: the input's ``K_ref`` plus the posture loop's term (0 when the reference or the encoders are invalid). Unit: N m s."""
     @property
-    def disturbance(self) -> float: ...
+    def disturbance(self) -> float:
+        """The disturbance observer's estimate of the unmodelled moment ``d`` in ``dK/dt = G - F_N delta' + d`` (0 without the observer). Unit: N m."""
+    # </generated: step result>
     @property
     def status(self) -> Status:
         """The status flags (an ``enum.IntFlag``, so an ``int`` of zmp-core's bits)."""

@@ -185,6 +185,7 @@ class StepDict(TypedDict):
     """``StepResult.to_dict()``: every field (N m, N m s, m, N as in ``StepResult``),
     ``status`` and the names of its ``flags``."""
 
+    # <generated: step dict> (tests/tick_io.rs, from zmp-core's TickOutput::FIELDS)
     ankle_torque: float
     momentum: float
     delta_prime_law: float
@@ -197,6 +198,7 @@ class StepDict(TypedDict):
     gravity_moment: float
     momentum_reference: float
     disturbance: float
+    # </generated: step dict>
     status: Status
     flags: List[str]
 
@@ -205,6 +207,7 @@ class ControllerRun(TypedDict):
     """``MomentumController.run()``: one (T,) float64 array per ``StepResult`` field and
     ``status`` as a (T,) uint32 array (``Status(int(bits))`` decodes one)."""
 
+    # <generated: controller run> (tests/tick_io.rs, from zmp-core's TickOutput::FIELDS)
     ankle_torque: FloatArray
     momentum: FloatArray
     delta_prime_law: FloatArray
@@ -217,6 +220,7 @@ class ControllerRun(TypedDict):
     gravity_moment: FloatArray
     momentum_reference: FloatArray
     disturbance: FloatArray
+    # </generated: controller run>
     status: npt.NDArray[np.uint32]
 
 
