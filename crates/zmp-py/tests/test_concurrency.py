@@ -146,7 +146,7 @@ def test_ctrl_c_interrupts_a_long_batch(which, seconds):
     assert out.returncode == 0, out.stderr
     r = json.loads(out.stdout)
     # The call would have taken a second or more (the memory cap shortens it from the wanted
-    # 6 s on a fast machine: 1.2 s for `run` on 2026-12-24's), and the interrupt ended it much
+    # 6 s on a fast machine), and the interrupt ended it much
     # sooner. A second suffices: the interrupt comes at 0.3 s, so a call that ignored it would
     # end 0.7 s or more after it, past the 0.5 s the latency may take.
     assert r["expected"] >= 1.0, r

@@ -148,9 +148,8 @@ fn observer_leaves_no_steady_offset_with_exact_sensors() {
         );
         assert!(off(&a).abs() <= 0.005, "k = {gain}: offset {}", off(&a));
         // Without the observer the offset falls as 1/k (0.09, 0.07, 0.05% of the step at
-        // k = 5, 10, 20, 2026-12-24; 0.19, 0.12, 0.08% before the vendored rapier's
-        // consistent step end), with it it sits at ~0.03% whatever k: always lower, and
-        // less than half where the offset without it is largest.
+        // k = 5, 10, 20), with it it sits at ~0.03% whatever k: always lower, and less than
+        // half where the offset without it is largest.
         assert!(off(&a).abs() < off(&b).abs(), "k = {gain}");
         if gain == 5.0 {
             assert!(off(&a).abs() < off(&b).abs() / 2.0, "k = {gain}");
