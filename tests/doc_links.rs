@@ -186,7 +186,12 @@ fn anchors(markdown: &str) -> BTreeSet<String> {
 }
 
 fn report(doc: &str, index: usize, target: &str, why: &'static str) -> Broken {
-    Broken { doc: doc.to_string(), line: index + 1, target: target.to_string(), why }
+    Broken {
+        doc: doc.to_string(),
+        line: index + 1,
+        target: target.to_string(),
+        why,
+    }
 }
 
 /// The broken references of one document (`name` as reported, `dir` what its relative links
@@ -207,12 +212,23 @@ fn check(root: &Path, name: &str, dir: &Path, text: &str, markdown: bool) -> Vec
                     Some((f, a)) => (f, Some(a)),
                     None => (target.as_str(), None),
                 };
-                let path = if file.is_empty() { PathBuf::new() } else { dir.join(file) };
+                let path = if file.is_empty() {
+                    PathBuf::new()
+                } else {
+                    dir.join(file)
+                };
                 let (exists, md) = if file.is_empty() {
                     (true, fs::read_to_string(root.join(name)).ok())
                 } else {
                     let md = path.extension().is_some_and(|e| e == "md");
-                    (path.exists(), if md { fs::read_to_string(&path).ok() } else { None })
+                    (
+                        path.exists(),
+                        if md {
+                            fs::read_to_string(&path).ok()
+                        } else {
+                            None
+                        },
+                    )
                 };
                 if !exists {
                     broken.push(report(name, n, &target, "no such file"));
@@ -225,7 +241,9 @@ fn check(root: &Path, name: &str, dir: &Path, text: &str, markdown: bool) -> Vec
         }
         for path in repo_paths(line) {
             // (A link's target already reported on this line is not reported twice.)
-            let seen = broken.iter().any(|b| b.line == n + 1 && b.doc == name && b.target == path);
+            let seen = broken
+                .iter()
+                .any(|b| b.line == n + 1 && b.doc == name && b.target == path);
             if !seen && !root.join(&path).exists() {
                 broken.push(report(name, n, &path, "no such path in the repository"));
             }
@@ -238,17 +256,96 @@ fn check(root: &Path, name: &str, dir: &Path, text: &str, markdown: bool) -> Vec
 fn every_link_and_path_in_the_docs_exists() {
     let root = repo_root();
     let docs = documents(&root);
-    assert!(docs.iter().any(|d| d.ends_with("README.md")), "README.md not found in {}", root.display());
+    assert!(
+        docs.iter().any(|d| d.ends_with("README.md")),
+        "README.md not found in {}",
+        root.display()
+    );
     let mut broken = Vec::new();
     for doc in &docs {
         let text = fs::read_to_string(doc).unwrap_or_else(|e| panic!("{}: {e}", doc.display()));
-        let name = doc.strip_prefix(&root).expect("under the root").display().to_string();
+        let name = doc
+            .strip_prefix(&root)
+            .expect("under the root")
+            .display()
+            .to_string();
         let markdown = doc.extension().is_some_and(|e| e == "md");
-        broken.extend(check(&root, &name, doc.parent().expect("a parent"), &text, markdown));
+        broken.extend(check(
+            &root,
+            &name,
+            doc.parent().expect("a parent"),
+            &text,
+            markdown,
+        ));
     }
-    let listing: Vec<String> =
-        broken.iter().map(|b| format!("{}:{}: `{}`: {}", b.doc, b.line, b.target, b.why)).collect();
-    assert!(listing.is_empty(), "broken references in the docs:\n{}", listing.join("\n"));
+    let listing: Vec<String> = broken
+        .iter()
+        .map(|b| format!("{}:{}: `{}`: {}", b.doc, b.line, b.target, b.why))
+        .collect();
+    assert!(
+        listing.is_empty(),
+        "broken references in the docs:\n{}",
+        listing.join("\n")
+    );
+}
+
+/// The modules a crate root declares (`mod x;`, `pub mod x;`, `pub(crate) mod x;`, at the
+/// start of a line).
+fn declared_modules(root_file: &str) -> Vec<String> {
+    root_file
+        .lines()
+        .filter_map(|line| {
+            let rest = line
+                .strip_prefix("pub(crate) ")
+                .or_else(|| line.strip_prefix("pub "))
+                .unwrap_or(line);
+            let name = rest.strip_prefix("mod ")?.strip_suffix(';')?;
+            Some(name.trim().to_string())
+        })
+        .collect()
+}
+
+/// Each crate's root documentation (`//!`) names every module the crate declares: rustdoc is
+/// the one module inventory (docs/ARCHITECTURE.md keeps none), so a module added without a
+/// line in its crate's map fails here.
+#[test]
+fn every_module_is_named_in_its_crate_docs() {
+    let root = repo_root();
+    let mut missing = Vec::new();
+    let crates = root.join("crates");
+    let mut roots: Vec<PathBuf> = fs::read_dir(&crates)
+        .expect("crates/")
+        .filter_map(|e| {
+            let dir = e.ok()?.path();
+            ["src/lib.rs", "src/main.rs"]
+                .iter()
+                .map(|f| dir.join(f))
+                .find(|f| f.is_file())
+        })
+        .collect();
+    roots.sort();
+    assert!(roots.len() >= 6, "crate roots found: {roots:?}");
+    for file in roots {
+        let text = fs::read_to_string(&file).expect("a crate root");
+        let docs: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("//!")).collect();
+        let words: BTreeSet<&str> = docs
+            .iter()
+            .flat_map(|l| l.split(|c: char| !(c.is_alphanumeric() || c == '_')))
+            .collect();
+        for module in declared_modules(&text) {
+            if !words.contains(module.as_str()) {
+                missing.push(format!(
+                    "{}: `{module}`",
+                    file.strip_prefix(&root).expect("under root").display()
+                ));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "modules not named in their crate's docs:\n{}",
+        missing.join("\n")
+    );
 }
 
 #[test]
@@ -276,6 +373,16 @@ Fine: [web](https://example.com), [here](#x), `crates/zmp-sim/src/lib.rs`, `crat
         ],
         "{broken:#?}"
     );
-    assert_eq!(anchor("Log encoding: JSON or protobuf"), "log-encoding-json-or-protobuf");
-    assert_eq!(expand_braces("a/{b,c/{d,e}}.rs"), ["a/b.rs", "a/c/d.rs", "a/c/e.rs"]);
+    assert_eq!(
+        anchor("Log encoding: JSON or protobuf"),
+        "log-encoding-json-or-protobuf"
+    );
+    assert_eq!(
+        expand_braces("a/{b,c/{d,e}}.rs"),
+        ["a/b.rs", "a/c/d.rs", "a/c/e.rs"]
+    );
+    assert_eq!(
+        declared_modules("mod a;\npub mod b;\npub(crate) mod c;\n    mod inner;\nmod d {"),
+        ["a", "b", "c"]
+    );
 }

@@ -3,7 +3,8 @@
 //! A thin front end over the `zmp-scenario` library: [`cli`] holds the arguments, one module
 //! per command in [`commands`], the figures in [`plots`], and the exit codes are decided in
 //! one place, [`exit`]: 0 success, 1 runtime failure, 2 usage or configuration error, 3 an
-//! expectation of the scenario failed.
+//! expectation of the scenario failed. [`sweep_map`] draws the robustness map of `zmp sweep
+//! --plot`.
 
 mod cli;
 mod commands;

@@ -142,7 +142,7 @@ fn kinematics<T: Real, const N: usize, const ACC: bool>(
     // recursion waits on them, and so all of them are in flight at once (the same
     // operations, so the same bits, as taking each in the recursion). With them, each in
     // the recursion: on the Cortex-M4F the early ones took the estimator's tick 8 more
-    // instructions than this (16 more than before either).
+    // instructions than this.
     let early = (!ACC).then(|| {
         let mut trig = [(T::zero(), T::one()); N];
         for (t, p) in trig.iter_mut().zip(pitches.iter()) {

@@ -33,6 +33,45 @@
 //!   [`any::AnyRig`]) for hosts that read the model at run time.
 //! - [`dynamics`]: forward and inverse dynamics of the chain on a fixed foot (for closed-loop
 //!   checks and host-side simulation without a physics engine).
+//! - [`faults`]: sensor-fault detection, which corner cells and encoders a tick believes and
+//!   what stands in for the others.
+//! - [`batch`]: `K_Psi` and the ZMP from motion of several f64 samples side by side, bit for
+//!   bit the scalar path (the kernel of the Python batch `Leg.momentum_and_zmp`).
+//! - `status`: [`Status`], the flags of one tick.
+//! - `scalar` (private): [`Real`], the scalar trait, with zmp-core's own inline `sin_cos` and
+//!   the finiteness tests the tick uses.
+//! - `ldl` (private): the square-root-free Cholesky factor of the chain's mass matrix, for the
+//!   estimator.
+//! - `serde_array` (feature `serde`): const-generic arrays through serde.
+//!
+//! ## One tick
+//!
+//! The controller of the paper's desktop leg, one tick with the leg upright and still, its
+//! weight evenly on the four corner cells and `K_ref = 0`:
+//!
+//! ```
+//! use zmp_core::{ControllerConfig, MomentumController, TickInput, reference::DESKTOP_LEG};
+//!
+//! let config = ControllerConfig::for_chain(&DESKTOP_LEG);
+//! let mut controller = MomentumController::new(DESKTOP_LEG, config)?;
+//! let cell = DESKTOP_LEG.total_mass() * 9.81 / 4.0;
+//! let input = TickInput {
+//!     q: [0.0; 2],              // encoder angles, rad (joint 0 the ankle)
+//!     qd: [0.0; 2],             // encoder rates, rad/s
+//!     corner_forces: [cell; 4], // raw corner cells, N
+//!     k_ref: 0.0,               // momentum reference, N m s
+//!     torques: [0.0; 2],        // last commanded torques (read by the estimator only)
+//! };
+//! let out = controller.tick(&input);
+//! assert_eq!(out.momentum, 0.0); // a still chain has no angular momentum
+//! // The ZMP asked for is the centre of pressure's, inside the sole.
+//! let sole = DESKTOP_LEG.foot.sole;
+//! assert!(sole.heel < out.zmp_command && out.zmp_command < sole.toe);
+//! assert!(out.ankle_torque.is_finite());
+//! # Ok::<(), zmp_core::ConfigError>(())
+//! ```
+//!
+//! [`MomentumController::tick`] documents each output and status flag.
 //!
 //! ## Features
 //! - `std` (default): the standard library's float functions instead of libm (the

@@ -16,6 +16,10 @@
 //! - `model::load_model`, `model::sim_defaults`: the simulator's model and default
 //!   configuration as dicts (for building the same robot in another engine).
 //! - `sweep`: the points and rows of `zmp.sweep`, the same as `zmp sweep`'s.
+//! - `errors`: the exception hierarchy under `zmp.ZmpError`, and `guard`, which turns a Rust
+//!   panic into `zmp.InternalError` at every entry point.
+//! - `arrays`: numpy arguments of any layout read row by row; `shared`: the state of a frozen
+//!   Python object that several threads may use, one call at a time.
 //!
 //! Conventions are zmp-core's (REP-103, angles and momenta about +y, SI units).
 

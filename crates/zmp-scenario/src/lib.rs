@@ -10,9 +10,47 @@
 //! [`recover()`] rewrites a log cut short as a finished one.
 //!
 //! The built-in scenarios and models ([`assets`]) are compiled in: an installed copy needs no
-//! file of the source tree. Every failure is one [`Error`] with a [`Kind`]; front ends map
-//! kinds to their own vocabulary (exit codes, exception classes). This crate knows nothing of
-//! command lines, progress bars or plots. See `docs/ARCHITECTURE.md` in the repository.
+//! file of the source tree. Every failure is one [`Error`] with a [`Kind`] (the private
+//! module `error`); front ends map kinds to their own vocabulary (exit codes, exception
+//! classes). This crate knows nothing of command lines, progress bars or plots. See
+//! `docs/ARCHITECTURE.md` in the repository.
+//!
+//! ## Modules
+//! - [`scenario`]: the scenario file, parsed strictly ([`load`], [`parse`]).
+//! - [`runner`]: [`run`], a scenario tick by tick under an [`Observer`].
+//! - [`log`]: the MCAP writer and reader, the two encodings, Foxglove's channels.
+//! - [`summary`], [`expect`], [`figures`]: a run's figures, its verdicts, its plots.
+//! - [`sweep`]: the grid, points and rows of a sweep.
+//! - [`output`], [`recover()`](recover()): safe output files; a cut log made whole.
+//! - [`assets`]: the built-in scenarios.
+//!
+//! ## A run
+//!
+//! A scenario from TOML text, run with an observer that keeps one figure of each tick:
+//!
+//! ```
+//! use zmp_scenario::{Flow, Options, Tick, parse, run};
+//!
+//! let text = r#"
+//!     [scenario]
+//!     name = "short"
+//!     [sim]
+//!     model = "builtin:leg"
+//!     duration = 0.2
+//! "#;
+//! let loaded = parse(text, "short.toml", None)?;
+//! let mut peak_k = 0.0_f64;
+//! let mut observer = |tick: &Tick<'_>| {
+//!     peak_k = peak_k.max(tick.sample.momentum_true.abs());
+//!     Flow::Continue
+//! };
+//! let outcome = run(&loaded, &Options::default(), &mut observer)?;
+//! assert_eq!(outcome.summary.ticks, 200);
+//! assert_eq!(outcome.fall_time, None);
+//! assert!(outcome.verdicts.iter().all(|v| v.ok), "{:?}", outcome.verdicts);
+//! assert!(peak_k < 1e-2, "peak |K| {peak_k} N m s");
+//! # Ok::<(), zmp_scenario::Error>(())
+//! ```
 
 pub mod assets;
 mod error;

@@ -40,13 +40,36 @@
 //!   at every substep).
 //! - **Gravity** is set to −z (REP-103; rapier's default is −y).
 //!
-//! ```no_run
+//! ## A simulation
+//!
+//! The built-in leg on every default (the knee holding its initial angle, the ankle on the
+//! momentum law with `K_ref = 0`) for a fifth of a second:
+//!
+//! ```
 //! use zmp_sim::{SimConfig, Simulation};
-//! let config = SimConfig { duration: 1.0, ..SimConfig::default() };
+//!
+//! let config = SimConfig { duration: 0.2, ..SimConfig::default() };
 //! let output = Simulation::new(config)?.run();
-//! println!("{} samples, final K = {}", output.samples.len(), output.samples.last().unwrap().momentum_true);
+//! assert_eq!(output.samples.len(), 200); // one per 1 ms tick
+//! let last = output.samples.last().expect("a sample per tick");
+//! assert!(last.momentum_true.abs() < 1e-2, "K = {} N m s", last.momentum_true);
+//! assert_eq!(output.fall_time, None);
 //! # Ok::<(), zmp_sim::SimError>(())
 //! ```
+//!
+//! ## Modules
+//! - [`builtin`]: the models compiled in and the resolution of a model reference.
+//! - [`model`]: the URDF loader (the rapier bodies and zmp-core's chain from one file, hostile
+//!   files refused).
+//! - [`config`]: [`SimConfig`], every key of a scenario's `[sim]`, documented and defaulted.
+//! - [`sensors`]: the force cells, encoders and DC motors.
+//! - [`signals`]: the signal table, every logged signal declared once.
+//! - `sim` (private): [`Simulation`], the loop (construction, step, truth, control, falls).
+//! - `world` (private): the rapier world, a free foot on four corner balls and the chain as one
+//!   multibody.
+//! - `faults` (private): the injected sensor faults of `[[sim.faults]]`.
+//! - `sample` (private): [`Sample`], [`Event`], [`SimOutput`].
+//! - `error` (private): [`SimError`].
 
 pub mod builtin;
 pub mod config;
