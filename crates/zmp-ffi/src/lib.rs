@@ -4,7 +4,9 @@
 //! planar chains of 1 to [`ZMP_MAX_LINKS`] links above the foot: `no_std`, no heap, built
 //! as a static library (`libzmp_ffi.a`) for the host and for Cortex-M. The header
 //! `include/zmp.h` of the repository is generated from this file by cbindgen
-//! (`crates/zmp-ffi/cbindgen.toml`); `tests/header.rs` checks it is current.
+//! (`crates/zmp-ffi/cbindgen.toml`); `tests/header.rs` checks it is current. The status
+//! constants and `zmp_output` are in the module `tick_io`, generated from zmp-core's one
+//! declaration of the tick's outputs and flags by the workspace's `tests/tick_io.rs`.
 //!
 //! ```c
 //! static zmp_controller ctl;                     /* ZMP_CONTROLLER_SIZE bytes, no heap */

@@ -9,7 +9,9 @@
 //!   corner forces, and the ankle torque for a wanted ZMP (eqs. 5–7). Each method takes one
 //!   state (`(n,)` arrays) or a whole trajectory (`(T, n)` arrays) and loops in Rust, with the
 //!   interpreter released for large batches.
-//! - [`controller::MomentumController`]: eq. 14 with gain `k`, per tick or over arrays.
+//! - [`controller::MomentumController`]: eq. 14 with gain `k`, per tick or over arrays;
+//!   `step_result`: its per-tick `zmp.StepResult`, built from zmp-core's one declaration of
+//!   the tick's outputs (`zmp_core::for_tick_outputs!`).
 //! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
 //! - [`sim::run_scenario`]: a scenario in the rapier simulation, exactly as `zmp run`.
 //! - [`signals::signals`]: the signal table, the names of `run_scenario`'s samples.
