@@ -53,6 +53,7 @@
 pub mod ankle;
 pub mod any;
 pub mod batch;
+pub mod biped;
 pub mod controller;
 pub mod cop;
 pub mod dynamics;
