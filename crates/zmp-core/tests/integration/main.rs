@@ -13,6 +13,7 @@ mod offset_chain;
 mod additions;
 mod any_dispatch;
 mod arbitrary_bits;
+mod biped;
 mod bad_input;
 mod clamp_and_saturation;
 mod closed_forms;
