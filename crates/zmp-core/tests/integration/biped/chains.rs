@@ -181,7 +181,13 @@ fn the_desktop_biped_stands_as_its_urdf_says() {
     assert_close(com.z, 0.1705263157894737, 1e-12, 1.0, "COM height");
     let lop = lopsided();
     for side in Side::BOTH {
-        assert_close(lop.stance_chain(side).total_mass(), lop.total_mass(), 1e-15, 1.0, "mass");
+        assert_close(
+            lop.stance_chain(side).total_mass(),
+            lop.total_mass(),
+            1e-15,
+            1.0,
+            "mass",
+        );
     }
 }
 
