@@ -96,5 +96,11 @@ fn minimum_jerk_starts_and_ends_at_rest() {
     assert_eq!(line.at(0.5).0, line.end);
     assert_close(line.at(0.25).0.z, 0.01, 1e-15, 1.0, "middle");
     // The peak speed of a minimum-jerk move is 15/8 of the mean.
-    assert_close(line.at(0.25).1.z, 1.875 * 0.02 / 0.5, 1e-12, 1.0, "peak speed");
+    assert_close(
+        line.at(0.25).1.z,
+        1.875 * 0.02 / 0.5,
+        1e-12,
+        1.0,
+        "peak speed",
+    );
 }
