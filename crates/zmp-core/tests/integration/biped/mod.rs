@@ -5,6 +5,7 @@ mod chains;
 mod double;
 mod handover;
 mod sequencer;
+mod single;
 mod swing;
 
 use zmp_core::biped::{Biped, BipedLeg, Body, DESKTOP_BIPED};

@@ -65,7 +65,9 @@ fn events(out: &[zmp_core::biped::SequencerOutput<f64>]) -> Vec<(usize, Event)> 
 /// for the hold time, touchdown when the swing foot's load reaches 0.5 N.
 #[test]
 fn a_whole_cycle_follows_the_load() {
-    let out = run(Side::Left, 8000, |_, reference, lift| cells(spring(reference, lift)));
+    let out = run(Side::Left, 8000, |_, reference, lift| {
+        cells(spring(reference, lift))
+    });
     let ev = events(&out);
     let kinds: Vec<Event> = ev.iter().map(|e| e.1).collect();
     assert_eq!(
@@ -83,10 +85,17 @@ fn a_whole_cycle_follows_the_load() {
     let (lift_off, touchdown) = (at(Event::LiftOff), at(Event::Touchdown));
     // The share crossed 95% some 20 ticks (the settle time) before lift-off.
     let first = (0..lift_off).find(|&i| out[i].share >= 0.95).unwrap();
-    assert!((19..=21).contains(&(lift_off - first)), "{first} {lift_off}");
+    assert!(
+        (19..=21).contains(&(lift_off - first)),
+        "{first} {lift_off}"
+    );
     for (i, o) in out.iter().enumerate() {
         let single = (lift_off..touchdown).contains(&i);
-        let want = if single { Support::Single(Side::Left) } else { Support::Double };
+        let want = if single {
+            Support::Single(Side::Left)
+        } else {
+            Support::Double
+        };
         assert_eq!(o.support, want, "tick {i}");
         assert!(!o.handover && !o.invalid_load);
         assert!(o.swing_lift.is_finite() && o.share_ref.is_finite());
@@ -163,15 +172,25 @@ fn nan_loads_decide_nothing() {
         }
     });
     let kinds: Vec<Event> = events(&out).iter().map(|e| e.1).collect();
-    assert_eq!(kinds[..2], [Event::Started(Side::Left), Event::TimedOut(Phase::Shift)]);
+    assert_eq!(
+        kinds[..2],
+        [Event::Started(Side::Left), Event::TimedOut(Phase::Shift)]
+    );
     assert!(out[11..].iter().all(|o| o.invalid_load));
-    assert!(out.iter().all(|o| o.share.is_finite() && o.swing_lift.is_finite()));
+    assert!(
+        out.iter()
+            .all(|o| o.share.is_finite() && o.swing_lift.is_finite())
+    );
     assert!(out.iter().all(|o| o.support == Support::Double));
     // One NaN tick just after the share first passes 95% delays lift-off by its settle.
     let clean = run(Side::Left, 3000, |_, r, lift| cells(spring(r, lift)));
     let first = clean.iter().position(|o| o.share >= 0.95).unwrap();
     let lift_off = |out: &[zmp_core::biped::SequencerOutput<f64>]| {
-        events(out).iter().find(|e| e.1 == Event::LiftOff).unwrap().0
+        events(out)
+            .iter()
+            .find(|e| e.1 == Event::LiftOff)
+            .unwrap()
+            .0
     };
     let glitch = run(Side::Left, 3000, |tick, r, lift| {
         if tick == first + 10 {
@@ -180,14 +199,21 @@ fn nan_loads_decide_nothing() {
             cells(spring(r, lift))
         }
     });
-    assert!(lift_off(&glitch) >= lift_off(&clean) + 10, "{} {}", lift_off(&glitch), lift_off(&clean));
+    assert!(
+        lift_off(&glitch) >= lift_off(&clean) + 10,
+        "{} {}",
+        lift_off(&glitch),
+        lift_off(&clean)
+    );
 }
 
 /// A request for the other foot hands over on that tick only: the reference changes and the
 /// reported share is the new foot's.
 #[test]
 fn a_change_of_foot_hands_over_once() {
-    let out = run(Side::Right, 100, |_, _, _| cells([0.6 * WEIGHT, 0.4 * WEIGHT]));
+    let out = run(Side::Right, 100, |_, _, _| {
+        cells([0.6 * WEIGHT, 0.4 * WEIGHT])
+    });
     let handovers: Vec<usize> = (0..out.len()).filter(|&i| out[i].handover).collect();
     assert_eq!(handovers, [10]);
     assert_eq!(out[9].reference, Side::Left);
@@ -204,10 +230,34 @@ fn bad_settings_are_named() {
     assert!(good.validate().is_ok());
     let cases: [(&str, SequencerConfig<f64>); 5] = [
         ("dt", SequencerConfig { dt: 0.0, ..good }),
-        ("lift_share", SequencerConfig { lift_share: 0.4, ..good }),
-        ("back_share", SequencerConfig { back_share: 0.99, ..good }),
-        ("touch_force", SequencerConfig { touch_force: f64::NAN, ..good }),
-        ("hold_time", SequencerConfig { hold_time: -1.0, ..good }),
+        (
+            "lift_share",
+            SequencerConfig {
+                lift_share: 0.4,
+                ..good
+            },
+        ),
+        (
+            "back_share",
+            SequencerConfig {
+                back_share: 0.99,
+                ..good
+            },
+        ),
+        (
+            "touch_force",
+            SequencerConfig {
+                touch_force: f64::NAN,
+                ..good
+            },
+        ),
+        (
+            "hold_time",
+            SequencerConfig {
+                hold_time: -1.0,
+                ..good
+            },
+        ),
     ];
     for (name, c) in cases {
         assert_eq!(Sequencer::new(c, Side::Left).unwrap_err(), name);
