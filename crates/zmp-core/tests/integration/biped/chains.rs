@@ -11,6 +11,9 @@ use zmp_core::{Chain, ChainState, Sagittal, forward_kinematics};
 use super::{lopsided, models};
 use crate::common::assert_close;
 
+/// A body's COM (m) and absolute pitch (rad).
+type Pose = (Sagittal<f64>, f64);
+
 /// The robot walked the URDF's way, from the pelvis (at the origin, pitch `pelvis`), with the
 /// encoder angles `q` (URDF order): each body's COM and pitch, in the order pelvis, left
 /// thigh, shank, foot, right thigh, shank, foot, and the two ankles.
@@ -18,7 +21,7 @@ fn urdf_walk(
     biped: &zmp_core::biped::Biped<f64>,
     pelvis: f64,
     q: &[f64; 6],
-) -> ([(Sagittal<f64>, f64); 7], [Sagittal<f64>; 2]) {
+) -> ([Pose; 7], [Sagittal<f64>; 2]) {
     let rot = |v: Sagittal<f64>, th: f64| v.rotated(th.sin(), th.cos());
     let mut bodies = [(Sagittal::zeros(), 0.0); 7];
     bodies[0] = (rot(biped.pelvis.com, pelvis), pelvis);
@@ -41,7 +44,7 @@ fn urdf_walk(
 
 /// Each body's COM and pitch with the left foot flat and its ankle at the origin: the URDF
 /// walk with the pelvis pitched so that the left foot's pitch is 0, shifted to the ankle.
-fn from_left_foot(biped: &zmp_core::biped::Biped<f64>, q: &[f64; 6]) -> [(Sagittal<f64>, f64); 7] {
+fn from_left_foot(biped: &zmp_core::biped::Biped<f64>, q: &[f64; 6]) -> [Pose; 7] {
     let pelvis = -(q[0] + q[1] + q[2]);
     let (bodies, ankles) = urdf_walk(biped, pelvis, q);
     bodies.map(|(c, th)| (c - ankles[0], th))
@@ -49,7 +52,7 @@ fn from_left_foot(biped: &zmp_core::biped::Biped<f64>, q: &[f64; 6]) -> [(Sagitt
 
 /// The left chain's bodies in the walk's order: pelvis = links[2], left thigh = links[1],
 /// left shank = links[0], left foot = the base, right thigh, shank, foot = links[3..6].
-fn chain_bodies(chain: &Chain<f64, 6>, s: &ChainState<f64, 6>) -> [(Sagittal<f64>, f64); 7] {
+fn chain_bodies(chain: &Chain<f64, 6>, s: &ChainState<f64, 6>) -> [Pose; 7] {
     let l = &s.links;
     let body = |i: usize| (l[i].com, l[i].pitch);
     [

@@ -44,6 +44,10 @@ proptest! {
         let side = (knee - hip).cross(target - hip);
         if reach < 0.97 {
             prop_assert_eq!(side > 0.0, knee_forward, "knee side {}", side);
+            // On the desktop biped a forward knee is a positive knee angle.
+            if which == 0 {
+                prop_assert_eq!(angles[1] > 0.0, knee_forward, "knee {}", angles[1]);
+            }
         }
     }
 }
