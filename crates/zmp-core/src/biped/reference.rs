@@ -40,7 +40,7 @@ const LEG: BipedLeg<f64> = BipedLeg {
 };
 
 /// The planar desktop biped (`models/biped.urdf`): a 0.40 kg pelvis with its COM 0.06 m
-/// above the hip axes and two [`LEG`]s, 1.9 kg in all, the hips 0.36 m above the ground
+/// above the hip axes and two identical legs, 1.9 kg in all, the hips 0.36 m above the ground
 /// standing straight. The hips' lateral offsets (±0.06 m in y) do not enter the planar model.
 pub const DESKTOP_BIPED: Biped<f64> = Biped {
     gravity: 9.81,
