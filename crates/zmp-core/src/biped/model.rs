@@ -179,6 +179,43 @@ impl<T: Real> Biped<T> {
         })
     }
 
+    /// Converts every parameter to another scalar type (e.g. the `f64` [`DESKTOP_BIPED`] to
+    /// `f32` for a microcontroller).
+    ///
+    /// [`DESKTOP_BIPED`]: crate::biped::DESKTOP_BIPED
+    pub fn cast<U: Real>(&self) -> Biped<U> {
+        let c = |x: T| U::lit(nalgebra::try_convert::<T, f64>(x).unwrap_or(f64::NAN));
+        let v = |p: Sagittal<T>| Sagittal::new(c(p.x), c(p.z));
+        let body = |b: &Body<T>| Body {
+            mass: c(b.mass),
+            inertia: c(b.inertia),
+            com: v(b.com),
+        };
+        // A chain of no links carries the foot through `Chain::cast`.
+        let foot = |f: &Foot<T>| {
+            let chain: Chain<T, 0> = Chain {
+                gravity: self.gravity,
+                foot: *f,
+                links: [],
+            };
+            chain.cast::<U>().foot
+        };
+        let leg = |l: &BipedLeg<T>| BipedLeg {
+            hip: v(l.hip),
+            thigh: body(&l.thigh),
+            knee: v(l.knee),
+            shank: body(&l.shank),
+            ankle: v(l.ankle),
+            foot: foot(&l.foot),
+            foot_inertia: c(l.foot_inertia),
+        };
+        Biped {
+            gravity: c(self.gravity),
+            pelvis: body(&self.pelvis),
+            legs: [leg(&self.legs[0]), leg(&self.legs[1])],
+        }
+    }
+
     /// The chain from the foot `stance` (see [`crate::biped::chains`]).
     pub fn stance_chain(&self, stance: Side) -> Chain<T, 6> {
         crate::biped::chains::stance_chain(self, stance)

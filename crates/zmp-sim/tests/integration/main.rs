@@ -8,6 +8,7 @@
 
 mod common;
 
+mod biped_urdf;
 mod config;
 mod control;
 mod determinism;

@@ -211,3 +211,31 @@ fn a_bad_model_is_refused_with_its_place() {
     );
     assert!(err.to_string().contains("left foot"));
 }
+
+/// In f32 (`Biped::cast`) the chains, the flip and the momenta agree with f64 to f32
+/// precision: the module is generic over `Real`, as the firmware needs.
+#[test]
+fn f32_agrees_with_f64() {
+    let b32 = DESKTOP_BIPED.cast::<f32>();
+    let q = [0.3, -0.5, 0.2, -0.4, 0.6, -0.1];
+    let qd = [1.0, -2.0, 0.5, 1.5, -0.7, 0.2];
+    for side in Side::BOTH {
+        let (c64, c32) = (DESKTOP_BIPED.stance_chain(side), b32.stance_chain(side));
+        assert_eq!(c32, c64.cast::<f32>());
+        let s64 = forward_kinematics(&c64, &stance_joint_state(side, &q, &qd));
+        let s32 = forward_kinematics(
+            &c32,
+            &stance_joint_state(side, &q.map(|v| v as f32), &qd.map(|v| v as f32)),
+        );
+        let k64 = angular_momentum_about(&c64, &s64, Sagittal::new(0.02, -0.04));
+        let k32 = f64::from(angular_momentum_about(
+            &c32,
+            &s32,
+            Sagittal::new(0.02, -0.04),
+        ));
+        assert_close(k32, k64, 1e-5, 0.01, "K in f32");
+        let (m64, m32) = (center_of_mass(&c64, &s64), center_of_mass(&c32, &s32));
+        assert_close(f64::from(m32.x), m64.x, 1e-5, 0.1, "COM x in f32");
+        assert_close(f64::from(m32.z), m64.z, 1e-5, 0.1, "COM z in f32");
+    }
+}
