@@ -74,3 +74,85 @@ fn tick_allocates_nothing_f64() {
 fn tick_allocates_nothing_f32() {
     ticks_allocate_nothing::<f32>();
 }
+
+/// The biped's configuration-time and per-tick functions allocate nothing either: both stance
+/// chains built, the encoder map, the kinematics, the hand-over, the law on two feet (plain,
+/// clamped, unloaded and NaN paths) and the sequencer over a whole cycle of synthetic loads.
+fn biped_allocates_nothing<T: Real>() {
+    use zmp_core::biped::{
+        DESKTOP_BIPED, DoubleSupportConfig, DoubleSupportInput, Sequencer, SequencerConfig,
+        SequencerInput, Side, StanceChains, double_support_law, handover_momentum,
+        stance_joint_state,
+    };
+    use zmp_core::{forward_kinematics, momentum::angular_momentum_psi};
+    let biped = DESKTOP_BIPED.cast::<T>();
+    let t = T::lit;
+    let config = DoubleSupportConfig {
+        gain: t(10.0),
+        phi1: t(0.04),
+        sole_margin: t(0.005),
+        torque_limit: t(2.0),
+        min_normal_force: t(1.0),
+        min_foot_force: t(0.5),
+    };
+    let weight = t(18.6);
+    let cell = |f: f64| [t(f); 4];
+    let inputs: Vec<DoubleSupportInput<T>> =
+        [(0.002, 2.3), (1.0, 2.3), (0.0, 0.0), (f64::NAN, 2.3)]
+            .iter()
+            .map(|&(k, f)| DoubleSupportInput {
+                momentum: t(k),
+                momentum_ref: T::zero(),
+                gravity_moment: weight * t(0.01),
+                tangential_force: t(0.1),
+                ankle_x: [T::zero(), t(0.01)],
+                forces: [cell(f), cell(f)],
+            })
+            .collect();
+    let mut seq_config = SequencerConfig::desktop(t(1e-3));
+    seq_config.hold_time = t(0.2);
+    let q = [0.1, -0.2, 0.1, -0.3, 0.5, -0.2].map(t);
+    let mut steps = 0;
+    let info = allocation_counter::measure(|| {
+        let chains = StanceChains::new(black_box(&biped)).expect("valid");
+        let chain = chains.get(Side::Left);
+        let state = forward_kinematics(chain, &stance_joint_state(Side::Left, &q, &q));
+        let k = angular_momentum_psi(chain, &state, t(0.04));
+        black_box(handover_momentum(chain, &state, k, t(0.04)));
+        for input in &inputs {
+            black_box(double_support_law(
+                &biped,
+                Side::Left,
+                &config,
+                black_box(input),
+            ));
+        }
+        let mut seq = Sequencer::new(seq_config, Side::Left).expect("valid");
+        let mut lift = T::zero();
+        for n in 0..3000 {
+            // The swing foot's load falls with the lift (a 2000 N/m leg).
+            let half = weight * t(0.5);
+            let swing = (half - t(2000.0) * lift).max(T::zero()).min(weight);
+            let load = [(weight - swing) * t(0.25), swing * t(0.25)];
+            let out = seq.tick(black_box(&SequencerInput {
+                forces: [[load[0]; 4], [load[1]; 4]],
+                request: (n == 10).then_some(Side::Left),
+            }));
+            lift = out.swing_lift;
+            steps += 1;
+        }
+    });
+    assert_eq!(steps, 3000);
+    assert_eq!(info.count_total, 0, "{info:?}");
+    assert_eq!(info.bytes_total, 0, "{info:?}");
+}
+
+#[test]
+fn biped_allocates_nothing_f64() {
+    biped_allocates_nothing::<f64>();
+}
+
+#[test]
+fn biped_allocates_nothing_f32() {
+    biped_allocates_nothing::<f32>();
+}

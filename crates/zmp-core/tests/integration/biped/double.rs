@@ -308,3 +308,38 @@ fn falling_forward_moves_the_net_zmp_forward() {
         "dp",
     );
 }
+
+fn value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        -30.0..30.0f64,
+        any::<f64>(),
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(-f64::MAX),
+        Just(0.0),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1024))]
+
+    /// Any inputs at all (NaN, infinities, the extremes, plausible values mixed): the law never
+    /// panics, every output is finite and the torques stay within the limit.
+    #[test]
+    fn any_input_gives_finite_output(v in prop::collection::vec(value(), 14), left in any::<bool>()) {
+        let biped = models()[usize::from(left)];
+        let input = DoubleSupportInput {
+            momentum: v[0],
+            momentum_ref: v[1],
+            gravity_moment: v[2],
+            tangential_force: v[3],
+            ankle_x: [v[4] * 0.01, v[5] * 0.01],
+            forces: [[v[6], v[7], v[8], v[9]], [v[10], v[11], v[12], v[13]]],
+        };
+        let side = if left { Side::Left } else { Side::Right };
+        let out = double_support_law(&biped, side, &config(), &input);
+        let values = [out.delta_prime_law, out.zmp_command, out.cop_x, out.normal_force];
+        prop_assert!(values.iter().chain(out.share.iter()).all(|x| x.is_finite()), "{:?}", out);
+        prop_assert!(out.ankle_torques.iter().all(|t| t.abs() <= config().torque_limit));
+    }
+}

@@ -263,3 +263,50 @@ fn bad_settings_are_named() {
         assert_eq!(Sequencer::new(c, Side::Left).unwrap_err(), name);
     }
 }
+
+mod arbitrary {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn value() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            4 => 0.0..12.0f64,
+            1 => any::<f64>(),
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+            1 => Just(f64::MAX),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Any loads, changing every 50 ticks, and requests for either foot at random ticks:
+        /// the sequencer never panics, its outputs stay finite, and it is on one foot only in
+        /// the phases of single support.
+        #[test]
+        fn any_loads_keep_the_sequencer_sane(
+            loads in prop::collection::vec(prop::collection::vec(value(), 8), 40),
+            requests in prop::collection::vec((0..2000usize, any::<bool>()), 0..6),
+        ) {
+            let mut seq = Sequencer::new(config(), Side::Left).unwrap();
+            for tick in 0..2000 {
+                let l = &loads[tick / 50];
+                let request = requests
+                    .iter()
+                    .find(|r| r.0 == tick)
+                    .map(|r| if r.1 { Side::Left } else { Side::Right });
+                let o = seq.tick(&SequencerInput {
+                    forces: [[l[0], l[1], l[2], l[3]], [l[4], l[5], l[6], l[7]]],
+                    request,
+                });
+                prop_assert!(o.share.is_finite() && o.share_ref.is_finite());
+                prop_assert!(o.swing_lift.is_finite() && o.phase_time.is_finite());
+                let single = matches!(o.phase, Phase::Lift | Phase::Hold | Phase::Lower);
+                if single {
+                    prop_assert_eq!(o.support, Support::Single(o.reference));
+                }
+            }
+        }
+    }
+}
