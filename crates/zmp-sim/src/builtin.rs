@@ -37,12 +37,15 @@ macro_rules! embed {
     };
 }
 
-/// The built-in models: the paper's desktop leg (Fig. 8), a 3-joint leg (ankle, knee, hip)
-/// and the pendulum rig (Fig. 3).
+/// The built-in models: the paper's desktop leg (Fig. 8), a 3-joint leg (ankle, knee, hip),
+/// the pendulum rig (Fig. 3) and the planar desktop biped. The biped loads as a
+/// [`crate::model::BipedModel`]; a scenario on it is refused with a model error (it is not
+/// simulated yet: [`RobotModel`] says so).
 pub const MODELS: &[Embedded] = &[
     embed!("../models", "leg", "urdf"),
     embed!("../models", "leg3", "urdf"),
     embed!("../models", "pendulum", "urdf"),
+    embed!("../models", "biped", "urdf"),
 ];
 
 /// The built-in model of `builtin:<name>`, if `reference` is one.
@@ -74,17 +77,38 @@ pub struct ResolvedModel {
     pub reference: String,
 }
 
-/// Resolves `reference`: `builtin:<name>`, an absolute path, or a path relative to `base`
-/// (`None`: only built-in models and absolute paths are allowed).
+/// Resolves `reference` (see [`read`]) and loads it as a [`RobotModel`].
 pub fn resolve(reference: &Path, base: Option<&Path>) -> Result<ResolvedModel, SimError> {
+    let text = read(reference, base)?;
+    Ok(ResolvedModel {
+        model: RobotModel::from_urdf_str(&text.urdf, reference)?,
+        urdf: text.urdf,
+        file_name: text.file_name,
+        reference: text.reference,
+    })
+}
+
+/// The URDF text of a model reference, not yet parsed.
+#[derive(Clone, Debug)]
+pub struct ModelText {
+    /// The URDF text.
+    pub urdf: Cow<'static, str>,
+    /// The URDF's file name (`leg.urdf`).
+    pub file_name: String,
+    /// The reference as written (see [`ResolvedModel::reference`]).
+    pub reference: String,
+}
+
+/// The text of `reference`: `builtin:<name>`, an absolute path, or a path relative to
+/// `base` (`None`: only built-in models and absolute paths are allowed).
+pub fn read(reference: &Path, base: Option<&Path>) -> Result<ModelText, SimError> {
     let text = reference.to_string_lossy();
     if text.starts_with(PREFIX) {
         let m = find(&text).ok_or_else(|| SimError::Config {
             field: "model".into(),
             reason: format!("is not a built-in model (there are: {})", names()),
         })?;
-        return Ok(ResolvedModel {
-            model: RobotModel::from_urdf_str(m.text, reference)?,
+        return Ok(ModelText {
             urdf: Cow::Borrowed(m.text),
             file_name: m.file_name.to_owned(),
             reference: text.into_owned(),
@@ -105,9 +129,7 @@ pub fn resolve(reference: &Path, base: Option<&Path>) -> Result<ResolvedModel, S
         }
     };
     let urdf = read_model_file(&path)?;
-    let model = RobotModel::from_urdf_str(&urdf, reference)?;
-    Ok(ResolvedModel {
-        model,
+    Ok(ModelText {
         urdf: Cow::Owned(urdf),
         file_name: reference
             .file_name()

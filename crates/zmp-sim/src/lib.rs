@@ -3,7 +3,8 @@
 //! Any planar chain of 1 to 6 revolute joints about +y as a rapier3d-f64 simulation: the
 //! paper's desktop leg (Fig. 8) and pendulum rig (Fig. 3) and a 3-joint leg are built in
 //! ([`builtin`]: `builtin:leg`, `builtin:pendulum`, `builtin:leg3`), any URDF following their
-//! conventions loads ([`model`]). The joint on the foot is the ankle, driven by the momentum
+//! conventions loads ([`model`]). The planar desktop biped (`builtin:biped`) loads as a
+//! [`model::BipedModel`] but is not simulated yet: a scenario on it is refused. The joint on the foot is the ankle, driven by the momentum
 //! law (or another [`AnkleControl`]); every other joint is a position servo configured by its
 //! URDF name ([`JointConfig`]). The foot is a free dynamic body that
 //! touches the ground only through four small corner balls, whose normal forces are read from

@@ -101,7 +101,15 @@ fn list_json_lists_every_builtin_with_its_description() {
         .iter()
         .map(|m| m.as_str().unwrap())
         .collect();
-    assert_eq!(models, ["builtin:leg", "builtin:leg3", "builtin:pendulum"]);
+    assert_eq!(
+        models,
+        [
+            "builtin:leg",
+            "builtin:leg3",
+            "builtin:pendulum",
+            "builtin:biped"
+        ]
+    );
     // The text form names the same scenarios.
     let text = stdout(&zmp(&["list"], dir.path()));
     for name in names {

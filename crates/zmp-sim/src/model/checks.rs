@@ -10,8 +10,9 @@
 //! two disagree without a word. So every revolute axis is +y, every joint origin and inertial
 //! frame unrotated, every body's COM at `y = 0` and its inertia free of the products `ixy`,
 //! `iyz` (so +y is a principal axis and a turn about it stays in the plane), every revolute
-//! joint origin at `y = 0`. The corner sensors and named points may lie off the plane (they
-//! are points on a rigid body). Each "= 0" holds within a tolerance: [`LENGTH_TOLERANCE`],
+//! joint origin at `y = 0` but a biped's hips (their y sets the legs side by side and enters
+//! no planar chain). The corner sensors and named points may lie off the plane (they are
+//! points on a rigid body). Each "= 0" holds within a tolerance: [`LENGTH_TOLERANCE`],
 //! [`ANGLE_TOLERANCE`], [`INERTIA_TOLERANCE`].
 
 /// Tolerance of a length that must be 0 (m), e.g. the y of a COM.
@@ -23,6 +24,17 @@ pub const ANGLE_TOLERANCE: f64 = 1e-9;
 /// Tolerance of the inertia checks, relative to the tensor's trace (products of inertia that
 /// must be 0, and the triangle inequality).
 pub const INERTIA_TOLERANCE: f64 = 1e-9;
+
+/// Every link ([`link`]) and every joint ([`joint`]) of `robot`.
+pub(crate) fn all(robot: &urdf_rs::Robot) -> Result<(), String> {
+    for l in &robot.links {
+        link(l)?;
+    }
+    for j in &robot.joints {
+        joint(j)?;
+    }
+    Ok(())
+}
 
 /// `values` are all finite, or an error naming `what`.
 pub(crate) fn finite(what: &str, values: &[f64]) -> Result<(), String> {
@@ -136,8 +148,23 @@ pub(crate) fn joint(joint: &urdf_rs::Joint) -> Result<(), String> {
     unrotated(&format!("joint `{}`: <origin>", joint.name), &joint.origin)
 }
 
-/// A revolute or continuous joint: about +y, its origin in the plane, physical limits,
-/// effort and friction. Returns the position limits (`None` for a continuous joint).
+/// An actuated joint's origin lies in the plane: `y = 0`. (A biped's hips are the one
+/// exception: their y places the legs side by side and enters no planar chain.)
+pub(crate) fn in_plane(joint: &urdf_rs::Joint) -> Result<(), String> {
+    let y = joint.origin.xyz[1];
+    if y.abs() > LENGTH_TOLERANCE {
+        return Err(format!(
+            "joint `{}`: <origin> has y = {y} m: the planar model needs y = 0 (within \
+             {LENGTH_TOLERANCE} m)",
+            joint.name
+        ));
+    }
+    Ok(())
+}
+
+/// A revolute or continuous joint: about +y, physical limits, effort and friction (its
+/// origin's y is checked by [`in_plane`]). Returns the position limits (`None` for a
+/// continuous joint).
 pub(crate) fn actuated(joint: &urdf_rs::Joint) -> Result<Option<[f64; 2]>, String> {
     let name = &joint.name;
     let axis = *joint.axis.xyz;
@@ -148,13 +175,6 @@ pub(crate) fn actuated(joint: &urdf_rs::Joint) -> Result<Option<[f64; 2]>, Strin
     {
         return Err(format!(
             "joint `{name}`: the axis must be `0 1 0` (+y), not {axis:?}"
-        ));
-    }
-    let y = joint.origin.xyz[1];
-    if y.abs() > LENGTH_TOLERANCE {
-        return Err(format!(
-            "joint `{name}`: <origin> has y = {y} m: the planar model needs y = 0 (within \
-             {LENGTH_TOLERANCE} m)"
         ));
     }
     let limit = &joint.limit;

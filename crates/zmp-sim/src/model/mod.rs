@@ -1,4 +1,6 @@
-//! The URDF loader: one file gives both the rapier bodies and the zmp-core chain.
+//! The URDF loader: one file gives both the rapier bodies and the zmp-core chain
+//! ([`RobotModel`]), or a planar biped's bodies and zmp-core's `Biped` ([`BipedModel`],
+//! module `biped`, its conventions there).
 //!
 //! Conventions (documented in `models/leg.urdf`):
 //! - a serial chain of 1 to 6 revolute joints about +y from the root link (the foot); every
@@ -25,9 +27,13 @@ use zmp_core::{Chain, Foot, Link, ModelError, Sagittal, Sole, SolePoint};
 
 use crate::SimError;
 
+mod biped;
 mod checks;
+mod parts;
 mod tree;
 mod xml;
+
+pub use biped::{BipedLegSpec, BipedModel};
 
 pub use checks::{ANGLE_TOLERANCE, INERTIA_TOLERANCE, LENGTH_TOLERANCE};
 pub use xml::{MAX_BYTES, MAX_DEPTH};
@@ -124,33 +130,27 @@ impl RobotModel {
     }
 
     /// The model of a parsed URDF: the tree checked (module `tree`), every value checked
-    /// (module `checks`), then the chain walked from the root along its actuated joints.
+    /// (module `checks`), then the chain walked from the root along its actuated joints. A
+    /// root carrying two actuated joints that loads as a [`BipedModel`] is refused as such.
     fn from_robot(robot: &urdf_rs::Robot, path: &Path) -> Result<Self, String> {
         let tree = Tree::new(robot)?;
-        for link in &robot.links {
-            checks::link(link)?;
-        }
-        for joint in &robot.joints {
-            checks::joint(joint)?;
-        }
+        checks::all(robot)?;
         let root = tree.root;
-        let body_of = |link: &urdf_rs::Link| -> Result<BodySpec, String> {
-            checks::planar_body(link)?;
-            let inertial = &link.inertial;
-            let i = &inertial.inertia;
-            Ok(BodySpec {
-                name: link.name.clone(),
-                mass: inertial.mass.value,
-                com: *inertial.origin.xyz,
-                inertia: [
-                    [i.ixx, i.ixy, i.ixz],
-                    [i.ixy, i.iyy, i.iyz],
-                    [i.ixz, i.iyz, i.izz],
-                ],
-            })
-        };
+        let actuated_on_root = tree
+            .joints_from(&root.name)
+            .iter()
+            .filter(|j| parts::is_actuated(j).unwrap_or(false))
+            .count();
+        if actuated_on_root == 2 && biped::walk(&tree, path).is_ok() {
+            return Err(format!(
+                "robot `{}` is a biped (root `{}`, two legs): the biped is not simulated \
+                 yet (zmp-sim simulates one serial chain standing on one foot; \
+                 `zmp_sim::model::BipedModel` loads it)",
+                robot.name, root.name
+            ));
+        }
 
-        let mut bodies = vec![body_of(root)?];
+        let mut bodies = vec![parts::body(root)?];
         let mut joints = Vec::new();
         let mut corner_slots: [Option<[f64; 3]>; 4] = [None; 4];
         let mut points = Vec::new();
@@ -160,117 +160,57 @@ impl RobotModel {
             let mut next: Option<(&urdf_rs::Joint, &urdf_rs::Link)> = None;
             for &joint in tree.joints_from(&current.name) {
                 let child = tree.child(joint);
-                match joint.joint_type {
-                    urdf_rs::JointType::Fixed => {
-                        fixed_leaf(&tree, joint, child, current)?;
-                        let offset = *joint.origin.xyz;
-                        if let Some(k) = child.name.strip_prefix("corner_") {
-                            let slot = k
-                                .parse::<usize>()
-                                .ok()
-                                .filter(|k| *k < 4 && body_index == 0)
-                                .ok_or_else(|| {
-                                    format!(
-                                        "`{}`: corners are corner_0..corner_3 on the foot",
-                                        child.name
-                                    )
-                                })?;
-                            corner_slots[slot] = Some(offset);
-                        } else if let Some(name) = child.name.strip_prefix("point_") {
-                            points.push(NamedPoint {
-                                name: name.to_string(),
-                                body: body_index,
-                                offset,
-                            });
-                        }
+                if !parts::is_actuated(joint)? {
+                    fixed_leaf(&tree, joint, child, current)?;
+                    let offset = *joint.origin.xyz;
+                    if let Some(k) = child.name.strip_prefix("corner_") {
+                        let slot = k
+                            .parse::<usize>()
+                            .ok()
+                            .filter(|k| *k < 4 && body_index == 0)
+                            .ok_or_else(|| {
+                                format!(
+                                    "`{}`: corners are corner_0..corner_3 on the foot",
+                                    child.name
+                                )
+                            })?;
+                        corner_slots[slot] = Some(offset);
+                    } else if let Some(name) = child.name.strip_prefix("point_") {
+                        points.push(NamedPoint {
+                            name: name.to_string(),
+                            body: body_index,
+                            offset,
+                        });
                     }
-                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                        if let Some((first, _)) = next {
-                            return Err(format!(
-                                "link `{}` carries two actuated joints, `{}` and `{}`: only a \
-                                 serial chain is supported",
-                                current.name, first.name, joint.name
-                            ));
-                        }
-                        next = Some((joint, child));
-                    }
-                    _ => {
-                        return Err(format!(
-                            "joint `{}`: only revolute, continuous and fixed joints are supported",
-                            joint.name
-                        ));
-                    }
+                    continue;
                 }
+                if let Some((first, _)) = next {
+                    return Err(format!(
+                        "link `{}` carries two actuated joints, `{}` and `{}`: only a \
+                         serial chain is supported",
+                        current.name, first.name, joint.name
+                    ));
+                }
+                next = Some((joint, child));
             }
             let Some((joint, child)) = next else { break };
-            let limits = checks::actuated(joint)?;
-            let dynamics = joint.dynamics.clone().unwrap_or_default();
-            joints.push(JointSpec {
-                name: joint.name.clone(),
-                origin: *joint.origin.xyz,
-                limits,
-                effort: joint.limit.effort,
-                damping: dynamics.damping,
-                friction: dynamics.friction,
-            });
-            bodies.push(body_of(child)?);
+            checks::in_plane(joint)?;
+            joints.push(parts::joint(joint)?);
+            bodies.push(parts::body(child)?);
             current = child;
         }
         if joints.is_empty() {
             return Err("no revolute joint below the root link".into());
         }
-
-        let mut corners3 = [[0.0; 3]; 4];
-        for (k, slot) in corner_slots.iter().enumerate() {
-            corners3[k] =
-                slot.ok_or_else(|| format!("corner sensor link `corner_{k}` is missing"))?;
-        }
-        let ankle_height = -corners3[0][2];
-        if corners3
-            .iter()
-            .any(|c| (c[2] + ankle_height).abs() > checks::LENGTH_TOLERANCE)
-        {
-            return Err("the corner sensors must lie on one plane z = -h".into());
-        }
-        let sole = root
-            .visual
-            .iter()
-            .find(|v| v.name.as_deref() == Some("sole"))
-            .ok_or_else(|| {
-                format!(
-                    "link `{}` (the foot) has no <visual name=\"sole\"> box",
-                    root.name
-                )
-            })?;
-        let urdf_rs::Geometry::Box { size } = &sole.geometry else {
-            return Err("the sole visual must be a box".into());
-        };
-        let (o, s) = (*sole.origin.xyz, **size);
-        checks::unrotated(
-            &format!("link `{}`: the sole <visual> <origin>", root.name),
-            &sole.origin,
-        )?;
-        checks::finite("the sole box size", &s)?;
-        if s.iter().any(|v| *v <= 0.0) {
-            return Err(format!("the sole box size must be > 0 (got {s:?})"));
-        }
-        if ((o[2] - 0.5 * s[2]) + ankle_height).abs() > checks::LENGTH_TOLERANCE {
-            return Err("the bottom of the sole box is not on the corner sensors' plane".into());
-        }
-        let sole = Sole {
-            heel: o[0] - 0.5 * s[0],
-            toe: o[0] + 0.5 * s[0],
-            right: o[1] - 0.5 * s[1],
-            left: o[1] + 0.5 * s[1],
-        };
+        let foot = parts::foot(root, corner_slots, |k| format!("corner_{k}"))?;
         Ok(Self {
             path: path.to_path_buf(),
             name: robot.name.clone(),
             bodies,
             joints,
-            sole,
-            ankle_height,
-            corners: corners3.map(|c| SolePoint::new(c[0], c[1])),
+            sole: foot.sole,
+            ankle_height: foot.ankle_height,
+            corners: foot.corners,
             points,
         })
     }

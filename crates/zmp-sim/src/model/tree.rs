@@ -11,7 +11,7 @@ use std::collections::{HashMap, HashSet};
 
 /// The checked tree: the root link and the joints leaving each link, in file order.
 pub(crate) struct Tree<'a> {
-    /// The root link (the foot).
+    /// The root link (a chain's foot, a biped's pelvis).
     pub root: &'a urdf_rs::Link,
     /// Each link by name.
     links: HashMap<&'a str, &'a urdf_rs::Link>,
@@ -74,7 +74,8 @@ impl<'a> Tree<'a> {
             }
             many => {
                 return Err(format!(
-                    "{} root links ({}): exactly one link (the foot) may be no joint's child",
+                    "{} root links ({}): exactly one link (a chain's foot, a biped's \
+                     pelvis) may be no joint's child",
                     many.len(),
                     names(many.iter().map(|l| l.name.as_str()))
                 ));

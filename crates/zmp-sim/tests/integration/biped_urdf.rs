@@ -1,94 +1,101 @@
-//! `models/biped.urdf` holds `zmp_core::biped::DESKTOP_BIPED`: the two cannot drift apart.
-//! Read with urdf-rs directly (the loader takes one serial chain from one foot and does not
-//! load the biped yet).
+//! The biped loader (`zmp_sim::model::BipedModel`): `models/biped.urdf` loads as
+//! `zmp_core::biped::DESKTOP_BIPED` (the two cannot drift apart), legs of different lengths
+//! load, and a broken biped is refused naming the element at fault.
 
-use zmp_core::biped::{BipedLeg, Body, DESKTOP_BIPED, Side};
+use zmp_core::biped::{Biped, Body, DESKTOP_BIPED, Side};
 use zmp_core::{Foot, Sagittal};
+use zmp_sim::SimError;
+use zmp_sim::model::{BipedModel, RobotModel};
 
 const URDF: &str = include_str!("../../models/biped.urdf");
 
 fn close(a: f64, b: f64, what: &str) {
-    assert!((a - b).abs() <= 1e-12, "{what}: urdf {a} vs core {b}");
+    assert!((a - b).abs() <= 1e-12, "{what}: loaded {a} vs core {b}");
 }
 
-fn link<'a>(robot: &'a urdf_rs::Robot, name: &str) -> &'a urdf_rs::Link {
-    robot
-        .links
-        .iter()
-        .find(|l| l.name == name)
-        .unwrap_or_else(|| panic!("no link {name}"))
+fn point(a: Sagittal<f64>, b: Sagittal<f64>, what: &str) {
+    close(a.x, b.x, &format!("{what} x"));
+    close(a.z, b.z, &format!("{what} z"));
 }
 
-fn joint<'a>(robot: &'a urdf_rs::Robot, name: &str) -> &'a urdf_rs::Joint {
-    robot
-        .joints
-        .iter()
-        .find(|j| j.name == name)
-        .unwrap_or_else(|| panic!("no joint {name}"))
+fn body(a: &Body<f64>, b: &Body<f64>, what: &str) {
+    close(a.mass, b.mass, &format!("{what} mass"));
+    close(a.inertia, b.inertia, &format!("{what} inertia"));
+    point(a.com, b.com, &format!("{what} com"));
 }
 
-/// A body's mass, `iyy` and COM `(x, z)` against the core's.
-fn body(l: &urdf_rs::Link, b: &Body<f64>) {
-    let i = &l.inertial;
-    close(i.mass.value, b.mass, &format!("{} mass", l.name));
-    close(i.inertia.iyy, b.inertia, &format!("{} iyy", l.name));
-    close(i.origin.xyz[0], b.com.x, &format!("{} com x", l.name));
-    close(i.origin.xyz[2], b.com.z, &format!("{} com z", l.name));
-    close(i.origin.xyz[1], 0.0, &format!("{} com y", l.name));
-}
-
-fn origin(j: &urdf_rs::Joint, p: Sagittal<f64>) {
-    close(j.origin.xyz[0], p.x, &format!("{} x", j.name));
-    close(j.origin.xyz[2], p.z, &format!("{} z", j.name));
-}
-
-fn foot(robot: &urdf_rs::Robot, side: &str, leg: &BipedLeg<f64>) {
-    let f: &Foot<f64> = &leg.foot;
-    let l = link(robot, &format!("{side}_foot"));
-    body(
-        l,
-        &Body {
-            mass: f.mass,
-            inertia: leg.foot_inertia,
-            com: f.com,
-        },
-    );
-    let sole = l
-        .visual
-        .iter()
-        .find(|v| v.name.as_deref() == Some("sole"))
-        .unwrap();
-    let urdf_rs::Geometry::Box { size } = &sole.geometry else {
-        panic!("sole is not a box")
-    };
-    let o = &sole.origin.xyz;
-    close(o[0] - size[0] / 2.0, f.sole.heel, "heel");
-    close(o[0] + size[0] / 2.0, f.sole.toe, "toe");
-    close(o[1] - size[1] / 2.0, f.sole.right, "right");
-    close(o[1] + size[1] / 2.0, f.sole.left, "left");
-    close(o[2] - size[2] / 2.0, -f.ankle_height, "sole plane");
-    for (k, c) in f.corners.iter().enumerate() {
-        let j = joint(robot, &format!("{side}_corner_{k}_joint"));
-        assert_eq!(j.parent.link, format!("{side}_foot"));
-        close(j.origin.xyz[0], c.x, "corner x");
-        close(j.origin.xyz[1], c.y, "corner y");
-        close(j.origin.xyz[2], -f.ankle_height, "corner z");
+fn foot(a: &Foot<f64>, b: &Foot<f64>, what: &str) {
+    close(a.mass, b.mass, &format!("{what} mass"));
+    point(a.com, b.com, &format!("{what} com"));
+    close(a.ankle_height, b.ankle_height, &format!("{what} h"));
+    let (sa, sb) = (a.sole, b.sole);
+    for (x, y, edge) in [
+        (sa.heel, sb.heel, "heel"),
+        (sa.toe, sb.toe, "toe"),
+        (sa.left, sb.left, "left"),
+        (sa.right, sb.right, "right"),
+    ] {
+        close(x, y, &format!("{what} sole {edge}"));
     }
+    for (k, (p, q)) in a.corners.iter().zip(&b.corners).enumerate() {
+        close(p.x, q.x, &format!("{what} corner {k} x"));
+        close(p.y, q.y, &format!("{what} corner {k} y"));
+    }
+}
+
+/// Every number of two bipeds, to 1e-12.
+fn same_biped(a: &Biped<f64>, b: &Biped<f64>) {
+    close(a.gravity, b.gravity, "gravity");
+    body(&a.pelvis, &b.pelvis, "pelvis");
+    for side in Side::BOTH {
+        let (p, q) = (a.leg(side), b.leg(side));
+        let s = format!("{side:?}");
+        point(p.hip, q.hip, &format!("{s} hip"));
+        body(&p.thigh, &q.thigh, &format!("{s} thigh"));
+        point(p.knee, q.knee, &format!("{s} knee"));
+        body(&p.shank, &q.shank, &format!("{s} shank"));
+        point(p.ankle, q.ankle, &format!("{s} ankle"));
+        foot(&p.foot, &q.foot, &format!("{s} foot"));
+        close(p.foot_inertia, q.foot_inertia, &format!("{s} foot inertia"));
+    }
+}
+
+fn load(text: &str) -> Result<BipedModel, SimError> {
+    BipedModel::from_urdf_str(text, "biped.urdf")
+}
+
+/// The model error of `text`, which must contain every one of `parts`.
+fn refused(text: &str, parts: &[&str]) {
+    let err = load(text).expect_err("the broken biped loaded");
+    assert!(matches!(err, SimError::Model { .. }), "{err}");
+    let message = err.to_string();
+    for part in parts {
+        assert!(message.contains(part), "`{part}` not in: {message}");
+    }
+}
+
+/// `text` without the element starting at `open` (up to its `close`, both included).
+fn without(text: &str, open: &str, close: &str) -> String {
+    let a = text
+        .find(open)
+        .unwrap_or_else(|| panic!("no `{open}` in the URDF"));
+    let b = a + text[a..].find(close).unwrap() + close.len();
+    format!("{}{}", &text[..a], &text[b..])
+}
+
+/// `text` without the link and the fixed joint of corner cell `name`.
+fn without_cell(text: &str, name: &str) -> String {
+    let text = without(text, &format!("<link name=\"{name}\"/>"), "/>");
+    without(&text, &format!("<joint name=\"{name}_joint\""), "</joint>")
 }
 
 #[test]
 fn the_biped_urdf_is_desktop_biped() {
-    let robot = urdf_rs::read_from_string(URDF).unwrap();
-    let b = &DESKTOP_BIPED;
-    body(link(&robot, "pelvis"), &b.pelvis);
-    let revolute: Vec<&str> = robot
-        .joints
-        .iter()
-        .filter(|j| matches!(j.joint_type, urdf_rs::JointType::Revolute))
-        .map(|j| j.name.as_str())
-        .collect();
+    let model = BipedModel::load("builtin:biped").unwrap();
+    assert_eq!(model.name, "desktop_biped");
+    same_biped(&model.biped(9.81).unwrap(), &DESKTOP_BIPED);
     assert_eq!(
-        revolute,
+        model.joint_names(),
         [
             "left_hip",
             "left_knee",
@@ -99,35 +106,27 @@ fn the_biped_urdf_is_desktop_biped() {
         ],
         "the encoder order"
     );
-    for (side, name) in [(Side::Left, "left"), (Side::Right, "right")] {
-        let leg = b.leg(side);
-        let chain = [
-            ("pelvis", "hip", "thigh", leg.hip),
-            ("thigh", "knee", "shank", leg.knee),
-            ("shank", "ankle", "foot", leg.ankle),
-        ];
-        for (parent, j, child, at) in chain {
-            let jt = joint(&robot, &format!("{name}_{j}"));
-            let p = if parent == "pelvis" {
-                parent.to_string()
-            } else {
-                format!("{name}_{parent}")
-            };
-            assert_eq!(jt.parent.link, p);
-            assert_eq!(jt.child.link, format!("{name}_{child}"));
-            assert_eq!(*jt.axis.xyz, [0.0, 1.0, 0.0]);
-            origin(jt, at);
-        }
-        body(link(&robot, &format!("{name}_thigh")), &leg.thigh);
-        body(link(&robot, &format!("{name}_shank")), &leg.shank);
-        foot(&robot, name, leg);
+    for side in Side::BOTH {
+        let leg = model.leg(side);
+        assert_eq!(leg.side, side);
         // The legs side by side: the hips' y is the only lateral offset.
-        let y = joint(&robot, &format!("{name}_hip")).origin.xyz[1];
+        let y = leg.joints[0].origin[1];
         assert_eq!(y, if side == Side::Left { 0.06 } else { -0.06 });
+        for j in &leg.joints {
+            assert_eq!(j.effort, 2.0, "{}", j.name);
+        }
     }
-    let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
-    close(mass, b.total_mass(), "total mass");
+    let points: Vec<(&str, usize)> = model
+        .points
+        .iter()
+        .map(|p| (p.name.as_str(), p.body))
+        .collect();
+    assert_eq!(points, [("A", 0), ("B", 0), ("C", 0)]);
+
     // Every inertia is its box's, I_yy = m (x² + z²) / 12 (to the file's six digits).
+    let robot = urdf_rs::read_from_string(URDF).unwrap();
+    let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
+    close(mass, DESKTOP_BIPED.total_mass(), "total mass");
     for l in robot.links.iter().filter(|l| l.inertial.mass.value > 0.0) {
         let v = l
             .visual
@@ -149,4 +148,112 @@ fn the_biped_urdf_is_desktop_biped() {
             l.name
         );
     }
+}
+
+#[test]
+fn a_scenario_on_the_biped_is_refused_not_run() {
+    for err in [
+        RobotModel::load("builtin:biped").unwrap_err(),
+        zmp_sim::builtin::resolve("builtin:biped".as_ref(), None).unwrap_err(),
+    ] {
+        assert!(matches!(err, SimError::Model { .. }), "{err}");
+        let message = err.to_string();
+        assert!(
+            message.contains("robot `desktop_biped` is a biped")
+                && message.contains("not simulated yet"),
+            "{message}"
+        );
+    }
+    // A root with two chains that is not a biped keeps the serial chain's error.
+    let two_hips = without(URDF, "<joint name=\"right_ankle\"", "</joint>");
+    let err = RobotModel::from_urdf_str(&two_hips, "x.urdf").unwrap_err();
+    assert!(!err.to_string().contains("is a biped"), "{err}");
+}
+
+#[test]
+fn legs_of_different_lengths_load() {
+    let knee = "<parent link=\"right_thigh\"/><child link=\"right_shank\"/>\n    \
+                <origin xyz=\"0 0 -0.16\"";
+    assert!(URDF.contains(knee));
+    let longer = knee.replace("-0.16", "-0.19");
+    let text = URDF.replace(knee, &longer);
+    let biped = load(&text).unwrap().biped(9.81).unwrap();
+    close(biped.leg(Side::Right).knee.z, -0.19, "right knee");
+    close(biped.leg(Side::Left).knee.z, -0.16, "left knee");
+    // The two stance chains see the same robot: the same total mass from either foot.
+    for side in Side::BOTH {
+        let chain = biped.stance_chain(side);
+        let m = chain.foot.mass + chain.links.iter().map(|l| l.mass).sum::<f64>();
+        close(m, biped.total_mass(), "mass of a stance chain");
+    }
+}
+
+#[test]
+fn the_legs_order_in_the_file_does_not_matter() {
+    // The right leg first: the loader sorts the legs by their cells, not their order.
+    let left = &URDF[URDF.find("<!-- Left leg").unwrap()..URDF.find("<!-- Right leg").unwrap()];
+    let text = URDF
+        .replace(left, "")
+        .replace("</robot>", &format!("{left}</robot>"));
+    let model = load(&text).unwrap();
+    assert_eq!(model.joint_names()[0], "left_hip");
+    same_biped(&model.biped(9.81).unwrap(), &DESKTOP_BIPED);
+}
+
+#[test]
+fn a_missing_foot_is_named() {
+    let mut text = without(URDF, "<joint name=\"right_ankle\"", "</joint>");
+    text = without(&text, "<link name=\"right_foot\"", "</link>");
+    for k in 0..4 {
+        text = without_cell(&text, &format!("right_corner_{k}"));
+    }
+    refused(
+        &text,
+        &[
+            "the leg on hip `right_hip` ends at link `right_shank` after 2 joint(s)",
+            "the ankle joint and the foot are missing",
+        ],
+    );
+}
+
+#[test]
+fn a_foot_without_its_cells_is_named() {
+    let text = without_cell(URDF, "left_corner_2");
+    refused(
+        &text,
+        &["foot `left_foot`: corner sensor link `left_corner_2` is missing"],
+    );
+    let mut text = URDF.to_string();
+    for k in 0..4 {
+        text = without_cell(&text, &format!("left_corner_{k}"));
+    }
+    refused(
+        &text,
+        &["foot `left_foot` (the end of the leg on hip `left_hip`) has no corner cells"],
+    );
+}
+
+#[test]
+fn two_roots_and_a_missing_joint_are_named() {
+    let stray = "<link name=\"stray\"><inertial><mass value=\"0.1\"/>\
+                 <inertia ixx=\"1e-5\" ixy=\"0\" ixz=\"0\" iyy=\"1e-5\" iyz=\"0\" izz=\"1e-5\"/>\
+                 </inertial></link></robot>";
+    refused(
+        &URDF.replace("</robot>", stray),
+        &["2 root links (`pelvis`, `stray`)"],
+    );
+    // Without the knee joint the shank hangs from nothing: a second root, named.
+    refused(
+        &without(URDF, "<joint name=\"left_knee\"", "</joint>"),
+        &["2 root links (`pelvis`, `left_shank`)"],
+    );
+}
+
+#[test]
+fn a_left_leg_to_the_right_is_named() {
+    let text = URDF.replace("<origin xyz=\"0 0.06 0\"", "<origin xyz=\"0 -0.07 0\"");
+    refused(
+        &text,
+        &["the left leg's hip `left_hip` is at y = -0.07 m, not to the left (+y)"],
+    );
 }
