@@ -4,7 +4,8 @@
 //! paper's desktop leg (Fig. 8) and pendulum rig (Fig. 3) and a 3-joint leg are built in
 //! ([`builtin`]: `builtin:leg`, `builtin:pendulum`, `builtin:leg3`), any URDF following their
 //! conventions loads ([`model`]). The planar desktop biped (`builtin:biped`) loads as a
-//! [`model::BipedModel`] but is not simulated yet: a scenario on it is refused. The joint on the foot is the ankle, driven by the momentum
+//! [`model::BipedModel`] but is not simulated yet: a scenario on it is refused. Its rapier
+//! world, planar and with every joint held at its angle, is [`BipedWorld`]. The joint on the foot is the ankle, driven by the momentum
 //! law (or another [`AnkleControl`]); every other joint is a position servo configured by its
 //! URDF name ([`JointConfig`]). The foot is a free dynamic body that
 //! touches the ground only through four small corner balls, whose normal forces are read from
@@ -49,6 +50,7 @@
 //! # Ok::<(), zmp_sim::SimError>(())
 //! ```
 
+pub mod biped_world;
 pub mod builtin;
 pub mod config;
 mod error;
@@ -60,6 +62,7 @@ pub mod signals;
 mod sim;
 mod world;
 
+pub use biped_world::{BipedWorld, JointHold};
 pub use builtin::ResolvedModel;
 pub use config::{
     AnkleControl, Disturbance, EncoderConfig, FallConfig, FaultKind, FsrConfig, GroundConfig,

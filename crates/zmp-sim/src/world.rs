@@ -25,7 +25,7 @@ pub(crate) struct World {
     joint_handle: MultibodyJointHandle,
 }
 
-fn mass_properties(body: &BodySpec) -> MassProperties {
+pub(crate) fn mass_properties(body: &BodySpec) -> MassProperties {
     let com = Vector::from_array(body.com);
     let i = &body.inertia;
     if i[0][1] == 0.0 && i[0][2] == 0.0 && i[1][2] == 0.0 {
@@ -33,6 +33,75 @@ fn mass_properties(body: &BodySpec) -> MassProperties {
     } else {
         MassProperties::with_inertia_matrix(com, body.mass, Matrix::from_cols_array_2d(i))
     }
+}
+
+/// A physics world with gravity along −z, the step and substeps of `config`, and the fixed
+/// ground (its top face the plane `z = 0`, its friction and contact softness from
+/// `config.ground`). Returns the world and the ground's collider.
+pub(crate) fn ground_world(config: &SimConfig) -> (PhysicsWorld, ColliderHandle) {
+    let mut pw = PhysicsWorld::new();
+    // REP-103: z up. rapier's default gravity is -Y.
+    pw.gravity = Vector::new(0.0, 0.0, -config.gravity);
+    pw.integration_parameters.dt = config.dt;
+    pw.integration_parameters.num_solver_iterations = config.substeps;
+    // The corners touch the fixed ground: rapier's softness for contacts with a fixed body.
+    let softness = &mut pw.integration_parameters.static_contact_softness;
+    softness.natural_frequency = config.ground.contact_frequency;
+    softness.damping_ratio = config.ground.contact_damping_ratio;
+
+    let ground_body =
+        pw.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)));
+    let ground = pw.insert_collider(
+        ColliderBuilder::cuboid(5.0, 5.0, 0.05)
+            .friction(config.ground.friction)
+            .restitution(0.0),
+        Some(ground_body),
+    );
+    (pw, ground)
+}
+
+/// The four corner balls of a foot `body` (ankle height `h`): massless balls of
+/// `config.ground.corner_radius` whose bottoms are the cells on the sole plane.
+pub(crate) fn corner_balls(
+    pw: &mut PhysicsWorld,
+    body: RigidBodyHandle,
+    cells: &[zmp_core::SolePoint<f64>; 4],
+    h: f64,
+    config: &SimConfig,
+) -> [ColliderHandle; 4] {
+    let r = config.ground.corner_radius;
+    cells.map(|c| {
+        let collider = ColliderBuilder::ball(r)
+            .translation(Vector::new(c.x, c.y, -h + r))
+            .density(0.0)
+            .friction(config.ground.friction)
+            .restitution(0.0);
+        pw.insert_collider(collider, Some(body))
+    })
+}
+
+/// Normal force of one corner ball over the last step, N: the normal impulses of its
+/// contact manifolds with the ground divided by the full step `dt` (the impulses accumulate
+/// over the substeps).
+pub(crate) fn corner_force(
+    pw: &PhysicsWorld,
+    ground: ColliderHandle,
+    corner: ColliderHandle,
+    dt: f64,
+) -> f64 {
+    let Some(pair) = pw.narrow_phase.contact_pair(ground, corner) else {
+        return 0.0;
+    };
+    let PairContacts::Rigid(rigid) = &pair.contacts else {
+        return 0.0;
+    };
+    let impulse: f64 = rigid
+        .solver_manifolds()
+        .iter()
+        .flat_map(|m| m.points.iter())
+        .map(|p| p.data.impulse)
+        .sum();
+    impulse.abs() / dt
 }
 
 /// The pitch about +y of a rotation: the angle that takes +z to the rotated z axis, in the
@@ -56,24 +125,7 @@ impl World {
         initial: &[f64],
         joints: &[JointPhysics],
     ) -> Result<Self, SimError> {
-        let mut pw = PhysicsWorld::new();
-        // REP-103: z up. rapier's default gravity is -Y.
-        pw.gravity = Vector::new(0.0, 0.0, -config.gravity);
-        pw.integration_parameters.dt = config.dt;
-        pw.integration_parameters.num_solver_iterations = config.substeps;
-        // The corners touch the fixed ground: rapier's softness for contacts with a fixed body.
-        let softness = &mut pw.integration_parameters.static_contact_softness;
-        softness.natural_frequency = config.ground.contact_frequency;
-        softness.damping_ratio = config.ground.contact_damping_ratio;
-
-        let ground_body =
-            pw.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)));
-        let ground = pw.insert_collider(
-            ColliderBuilder::cuboid(5.0, 5.0, 0.05)
-                .friction(config.ground.friction)
-                .restitution(0.0),
-            Some(ground_body),
-        );
+        let (mut pw, ground) = ground_world(config);
 
         // Poses of the link frames with the initial angles (planar forward kinematics).
         let h = model.ankle_height;
@@ -97,16 +149,7 @@ impl World {
                 .angular_damping(0.0);
             bodies.push(pw.insert_body(rb));
         }
-        let r = config.ground.corner_radius;
-        let mut corners = [ground; 4];
-        for (slot, c) in corners.iter_mut().zip(&model.corners) {
-            let collider = ColliderBuilder::ball(r)
-                .translation(Vector::new(c.x, c.y, -h + r))
-                .density(0.0)
-                .friction(config.ground.friction)
-                .restitution(0.0);
-            *slot = pw.insert_collider(collider, Some(bodies[0]));
-        }
+        let corners = corner_balls(&mut pw, bodies[0], &model.corners, h, config);
 
         let mut joint_handle = None;
         for (i, joint) in model.joints.iter().enumerate() {
@@ -218,21 +261,8 @@ impl World {
     /// Normal force of each corner over the last step, N: the normal impulses of its contact
     /// manifolds with the ground divided by the full step `dt`.
     pub fn corner_forces(&self, dt: f64) -> [f64; 4] {
-        self.corners.map(|corner| {
-            let Some(pair) = self.pw.narrow_phase.contact_pair(self.ground, corner) else {
-                return 0.0;
-            };
-            let PairContacts::Rigid(rigid) = &pair.contacts else {
-                return 0.0;
-            };
-            let impulse: f64 = rigid
-                .solver_manifolds()
-                .iter()
-                .flat_map(|m| m.points.iter())
-                .map(|p| p.data.impulse)
-                .sum();
-            impulse.abs() / dt
-        })
+        self.corners
+            .map(|corner| corner_force(&self.pw, self.ground, corner, dt))
     }
 
     /// Joint angle and rate of joint `j` (between bodies `j` and `j + 1`), rad and rad/s.

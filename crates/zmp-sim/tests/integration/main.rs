@@ -9,6 +9,7 @@
 mod common;
 
 mod biped_urdf;
+mod biped_world;
 mod config;
 mod control;
 mod determinism;
