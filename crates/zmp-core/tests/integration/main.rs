@@ -14,6 +14,7 @@ mod additions;
 mod any_dispatch;
 mod arbitrary_bits;
 mod bad_input;
+mod biped;
 mod clamp_and_saturation;
 mod closed_forms;
 mod closed_loop;

@@ -8,6 +8,8 @@
 
 mod common;
 
+mod biped_urdf;
+mod biped_world;
 mod config;
 mod control;
 mod determinism;
