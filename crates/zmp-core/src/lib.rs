@@ -37,6 +37,8 @@
 //!   what stands in for the others.
 //! - [`batch`]: `K_Psi` and the ZMP from motion of several f64 samples side by side, bit for
 //!   bit the scalar path (the kernel of the Python batch `Leg.momentum_and_zmp`).
+//! - [`biped`]: the planar biped seen from either foot (both stance chains, the hand-over of
+//!   `K`, the law on two feet, the swing leg, the support sequencer).
 //! - `status`: [`Status`], the flags of one tick.
 //! - `scalar` (private): [`Real`], the scalar trait, with zmp-core's own inline `sin_cos` and
 //!   the finiteness tests the tick uses.
