@@ -6,8 +6,9 @@
 //! conventions loads ([`model`]). The planar desktop biped (`builtin:biped`) loads as a
 //! [`model::BipedModel`] but is not simulated yet: a scenario on it is refused. Its rapier
 //! world (module `biped_world`), planar and with every joint held at its angle, is
-//! [`BipedWorld`]. The joint on the foot is the ankle, driven by the momentum law (or another [`AnkleControl`]); every other joint is a position servo configured by its
-//! URDF name ([`JointConfig`]). The foot is a free dynamic body that
+//! [`BipedWorld`]. The joint on the foot is the ankle, driven by the momentum law (or another
+//! [`AnkleControl`]); every other joint is a position servo configured by its URDF name
+//! ([`JointConfig`]). The foot is a free dynamic body that
 //! touches the ground only through four small corner balls, whose normal forces are read from
 //! the contact solver every step. DC servos with current limits drive the joints, with
 //! Coulomb and viscous friction; FSR and encoder models give the controller what real sensors
