@@ -232,10 +232,10 @@ fn check(root: &Path, name: &str, dir: &Path, text: &str, markdown: bool) -> Vec
                 };
                 if !exists {
                     broken.push(report(name, n, &target, "no such file"));
-                } else if let (Some(fragment), Some(md)) = (fragment, md) {
-                    if !anchors(&md).contains(fragment) {
-                        broken.push(report(name, n, &target, "no heading with this anchor"));
-                    }
+                } else if let (Some(fragment), Some(md)) = (fragment, md)
+                    && !anchors(&md).contains(fragment)
+                {
+                    broken.push(report(name, n, &target, "no heading with this anchor"));
                 }
             }
         }

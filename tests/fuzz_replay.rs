@@ -127,10 +127,10 @@ fn replay(target: &str) -> (Vec<(PathBuf, Failure)>, usize) {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    if let [_, flag, target, first] = args.as_slice() {
-        if flag == "--child" {
-            return child(target, first.parse().expect("the first input's index"));
-        }
+    if let [_, flag, target, first] = args.as_slice()
+        && flag == "--child"
+    {
+        return child(target, first.parse().expect("the first input's index"));
     }
     if args.iter().any(|a| a == "--list") {
         // `cargo test -- --list` asks a harness for its tests: this binary is one.

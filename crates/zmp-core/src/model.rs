@@ -250,10 +250,10 @@ impl<T: Real, const N: usize> Chain<T, N> {
                 return Err(ModelError::NegativeInertia { link: i + 1 });
             }
         }
-        if let Some(first) = self.links.first() {
-            if first.joint.x != T::zero() || first.joint.z != T::zero() {
-                return Err(ModelError::FirstJointNotAtAnkle);
-            }
+        if let Some(first) = self.links.first()
+            && (first.joint.x != T::zero() || first.joint.z != T::zero())
+        {
+            return Err(ModelError::FirstJointNotAtAnkle);
         }
         if foot.ankle_height < T::zero() {
             return Err(ModelError::NegativeAnkleHeight);

@@ -254,20 +254,20 @@ pub fn arg<'py>(obj: &Bound<'py, PyAny>, width: Width, name: &'static str) -> Py
         return Err(not_real(name, "a bool"));
     }
     // Fast paths for one state given as Python numbers (no numpy conversion).
-    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
-        if let Ok(v) = obj.extract::<f64>() {
-            return shaped(vec![v], &[], width, name).map(Arg::Copied);
-        }
+    if (obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>())
+        && let Ok(v) = obj.extract::<f64>()
+    {
+        return shaped(vec![v], &[], width, name).map(Arg::Copied);
     }
-    if let Ok(seq) = obj.cast::<PyList>() {
-        if let Some(v) = flat(seq.iter(), name)? {
-            return shaped(v, &[seq.len()], width, name).map(Arg::Copied);
-        }
+    if let Ok(seq) = obj.cast::<PyList>()
+        && let Some(v) = flat(seq.iter(), name)?
+    {
+        return shaped(v, &[seq.len()], width, name).map(Arg::Copied);
     }
-    if let Ok(seq) = obj.cast::<PyTuple>() {
-        if let Some(v) = flat(seq.iter(), name)? {
-            return shaped(v, &[seq.len()], width, name).map(Arg::Copied);
-        }
+    if let Ok(seq) = obj.cast::<PyTuple>()
+        && let Some(v) = flat(seq.iter(), name)?
+    {
+        return shaped(v, &[seq.len()], width, name).map(Arg::Copied);
     }
     let array = match obj.cast::<PyUntypedArray>() {
         Ok(a) => a.clone(),

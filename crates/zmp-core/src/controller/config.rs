@@ -363,10 +363,10 @@ pub(super) fn validate_config<T: Real, const N: usize>(
     if !(positive(cfg.dt) && (T::one() / cfg.dt).is_finite()) {
         return Err(ConfigError::Dt);
     }
-    if let TangentialForce::MomentumDerivative { cutoff } = cfg.tangential_force {
-        if !positive(cutoff) {
-            return Err(ConfigError::Cutoff);
-        }
+    if let TangentialForce::MomentumDerivative { cutoff } = cfg.tangential_force
+        && !positive(cutoff)
+    {
+        return Err(ConfigError::Cutoff);
     }
     if !cfg.calibration.is_finite() {
         return Err(ConfigError::Calibration);

@@ -368,13 +368,12 @@ impl<T: Real, const N: usize> MomentumController<T, N> {
     /// One control tick (see the module documentation). Never panics, never allocates; every
     /// output is finite.
     pub fn tick(&mut self, input: &TickInput<T, N>) -> TickOutput<T> {
-        if let Some(d) = self.faults.as_mut() {
-            if d.repeated(input) {
-                if let Some(mut held) = d.held {
-                    held.status.insert(Status::INPUT_REPEATED);
-                    return held;
-                }
-            }
+        if let Some(d) = self.faults.as_mut()
+            && d.repeated(input)
+            && let Some(mut held) = d.held
+        {
+            held.status.insert(Status::INPUT_REPEATED);
+            return held;
         }
         let out = self.compute(input);
         if let Some(d) = self.faults.as_mut() {

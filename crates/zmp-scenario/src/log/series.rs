@@ -146,10 +146,11 @@ impl Series {
                         if Some(&topic) == topics.first() {
                             time.push(t);
                         }
-                        if topic == "/joints" && joint_names.is_empty() {
-                            if let Value::Object(j) = &value {
-                                joint_names = j.keys().cloned().collect();
-                            }
+                        if topic == "/joints"
+                            && joint_names.is_empty()
+                            && let Value::Object(j) = &value
+                        {
+                            joint_names = j.keys().cloned().collect();
                         }
                         let mut leaves = Vec::new();
                         flatten(topic.trim_start_matches('/'), &value, &mut leaves);
@@ -162,13 +163,13 @@ impl Series {
             }
             Ok(())
         })?;
-        if scan.messages == 0 {
-            if let Some(cut) = &scan.cut {
-                return Err(Error::Log {
-                    path: path.to_path_buf(),
-                    message: format!("no whole chunk of messages in the log: it ends {cut}"),
-                });
-            }
+        if scan.messages == 0
+            && let Some(cut) = &scan.cut
+        {
+            return Err(Error::Log {
+                path: path.to_path_buf(),
+                message: format!("no whole chunk of messages in the log: it ends {cut}"),
+            });
         }
         // A cut between the topics of one tick: keep the ticks every topic reached.
         let ticks = columns.values().map(Vec::len).fold(time.len(), usize::min);

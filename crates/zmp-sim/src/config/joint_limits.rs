@@ -24,23 +24,22 @@ impl SimConfig {
             };
             within(&format!("{key}.initial"), joint.initial, limits, &spec.name)?;
             // The ankle's servo is not used (`ankle_control` drives it).
-            if index > 0 {
-                if let Some(reference) = &joint.servo.reference {
-                    range(
-                        &format!("{key}.servo.reference"),
-                        reference,
-                        limits,
-                        &spec.name,
-                    )?;
-                }
+            if index > 0
+                && let Some(reference) = &joint.servo.reference
+            {
+                range(
+                    &format!("{key}.servo.reference"),
+                    reference,
+                    limits,
+                    &spec.name,
+                )?;
             }
         }
         if let (AnkleControl::Stiff(servo), Some(ankle)) =
             (&self.ankle_control, model.joints.first())
+            && let (Some(reference), Some(limits)) = (&servo.reference, ankle.limits)
         {
-            if let (Some(reference), Some(limits)) = (&servo.reference, ankle.limits) {
-                range("ankle_control.reference", reference, limits, &ankle.name)?;
-            }
+            range("ankle_control.reference", reference, limits, &ankle.name)?;
         }
         Ok(())
     }

@@ -34,16 +34,16 @@ impl Simulation {
         if tilt.abs() > fall.pitch_limit {
             reason = Some(FallReason::FootTilted { angle: tilt });
         }
-        if let Some(reason) = reason {
-            if self.fall_time.is_none() {
-                self.fall_time = Some(s.time);
-                self.events.push(Event {
-                    time: s.time,
-                    kind: EventKind::Fall(reason),
-                });
-                if fall.stop_on_fall {
-                    self.finished = true;
-                }
+        if let Some(reason) = reason
+            && self.fall_time.is_none()
+        {
+            self.fall_time = Some(s.time);
+            self.events.push(Event {
+                time: s.time,
+                kind: EventKind::Fall(reason),
+            });
+            if fall.stop_on_fall {
+                self.finished = true;
             }
         }
         s.fallen = self.fall_time.is_some();

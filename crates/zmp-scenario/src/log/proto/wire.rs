@@ -29,10 +29,10 @@ pub fn decode(bytes: &[u8], message: &MessageDescriptor) -> Result<Value, String
 
 /// The JSON key of field `name` of `message` (`seconds` → `sec` in a time).
 fn json_key<'a>(message: &MessageDescriptor, name: &'a str) -> &'a str {
-    if is_time(message) {
-        if let Some((json, _)) = TIME_FIELDS.iter().find(|(_, p)| *p == name) {
-            return json;
-        }
+    if is_time(message)
+        && let Some((json, _)) = TIME_FIELDS.iter().find(|(_, p)| *p == name)
+    {
+        return json;
     }
     name
 }
