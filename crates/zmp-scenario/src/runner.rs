@@ -53,7 +53,7 @@ pub struct Every(pub NonZeroU64);
 impl Every {
     /// Whether tick `done` (1 for the first) is kept.
     pub fn keeps(self, done: u64) -> bool {
-        done.saturating_sub(1) % self.0.get() == 0
+        done.saturating_sub(1).is_multiple_of(self.0.get())
     }
 }
 

@@ -138,7 +138,7 @@ impl Markers {
                 *a = on;
             }
         }
-        let due = self.ticks % self.every == 0;
+        let due = self.ticks.is_multiple_of(self.every);
         self.ticks += 1;
         (due || changed).then(|| self.scene(s))
     }

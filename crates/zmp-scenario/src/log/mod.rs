@@ -409,7 +409,7 @@ impl Log {
         let written = self.write(self.status, s.time, &status);
         self.status_fields = status.fields;
         written?;
-        if self.ticks % self.view_every == 0 {
+        if self.ticks.is_multiple_of(self.view_every) {
             let tf = foxglove::frame_transforms(&self.foot, &self.frames, s);
             self.write(self.tf, s.time, &tf)?;
             let joints = foxglove::joint_states(&self.joint_names, s);
