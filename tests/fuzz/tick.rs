@@ -7,7 +7,7 @@
 //! leg standing still): kept, replaced by a special value (NaN, ±inf, ±0, the extremes,
 //! subnormals), scaled by a power of two, or replaced by arbitrary bits. A chain or a
 //! configuration the constructor refuses ends the case (it must not panic); one it accepts
-//! must be physical. Every tick must then satisfy [`check_tick`]: every output finite, the
+//! must be physical. Every tick must then satisfy `check_tick` (below): every output finite, the
 //! torque within its limit, each status flag set exactly when its condition holds, the
 //! safe output whenever the law is not applied, and the outputs consistent with eq. 6
 //! (`tau = m_0 g x_0 - phi1 F_T - F_N delta'`) and the clamp of the ZMP into the sole.

@@ -97,10 +97,10 @@ Files:
 pub struct RunArgs {
     /// Scenario file or built-in name (see `zmp list`).
     pub scenario: Option<String>,
-    /// MCAP log to write [default: out/<scenario>.mcap].
+    /// MCAP log to write [default: out/SCENARIO.mcap].
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Directory for the plots [default: out/<scenario>-plots].
+    /// Directory for the plots [default: out/SCENARIO-plots].
     #[arg(long)]
     pub plots: Option<PathBuf>,
     /// Skip the plots.

@@ -4,15 +4,15 @@
 //! (`pip install ./crates/zmp-py`). It exposes zmp-core, the physics and the momentum
 //! controller of *"A new control method for walking robots based on angular momentum"*:
 //!
-//! - [`leg::Leg`]: the planar chain (1 to 6 links above the foot), with kinematics, centre of
+//! - `leg::Leg`: the planar chain (1 to 6 links above the foot), with kinematics, centre of
 //!   mass, `K_Psi` (eq. 8), ground reaction and ZMP from motion (eqs. 3–4), the CoP from four
 //!   corner forces, and the ankle torque for a wanted ZMP (eqs. 5–7). Each method takes one
 //!   state (`(n,)` arrays) or a whole trajectory (`(T, n)` arrays) and loops in Rust, with the
 //!   interpreter released for large batches.
-//! - [`controller::MomentumController`]: eq. 14 with gain `k`, per tick or over arrays.
-//! - [`rig::FixedFootRig`]: the analytic chain on a fixed foot, for closed-loop examples.
-//! - [`sim::run_scenario`]: a scenario in the rapier simulation, exactly as `zmp run`.
-//! - [`signals::signals`]: the signal table, the names of `run_scenario`'s samples.
+//! - `controller::MomentumController`: eq. 14 with gain `k`, per tick or over arrays.
+//! - `rig::FixedFootRig`: the analytic chain on a fixed foot, for closed-loop examples.
+//! - `sim::run_scenario`: a scenario in the rapier simulation, exactly as `zmp run`.
+//! - `signals::signals`: the signal table, the names of `run_scenario`'s samples.
 //! - `model::load_model`, `model::sim_defaults`: the simulator's model and default
 //!   configuration as dicts (for building the same robot in another engine).
 //! - `sweep`: the points and rows of `zmp.sweep`, the same as `zmp sweep`'s.

@@ -1,4 +1,4 @@
-//! `zmp recover`: a log cut short rewritten as a finished one ([`zmp_scenario::recover`]).
+//! `zmp recover`: a log cut short rewritten as a finished one ([`zmp_scenario::recover()`]).
 
 use std::path::Path;
 
