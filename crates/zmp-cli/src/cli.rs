@@ -50,14 +50,16 @@ pub enum Command {
     Plot {
         /// The log.
         log: PathBuf,
-        /// Output directory (refused if it exists and is not empty, unless --force).
+        /// Output directory (a new or empty one, or one zmp made: one that holds plots is
+        /// refused unless --force).
         #[arg(short, long)]
         output: PathBuf,
-        /// Write into a non-empty directory, replacing the plot files of the same names.
+        /// Write into a plot directory zmp made, replacing the finished figures of the same
+        /// names and nothing else.
         #[arg(long)]
         force: bool,
     },
-    /// Rewrite a log cut short (a run killed with SIGKILL leaves `<log>.partial`) as a
+    /// Rewrite a log cut short (a run killed with SIGKILL leaves `<log>.<pid>.partial`) as a
     /// finished, indexed one, keeping every whole chunk; reports what it kept.
     Recover {
         /// The log cut short.
@@ -65,7 +67,7 @@ pub enum Command {
         /// The finished log to write (refused if it is the input, or exists unless --force).
         #[arg(short, long)]
         output: PathBuf,
-        /// Replace an existing output file.
+        /// Replace an existing output file (a finished MCAP log only).
         #[arg(long)]
         force: bool,
     },
@@ -77,17 +79,22 @@ pub enum Command {
 /// What `zmp run` does with files, at the end of `zmp run --help`.
 const RUN_FILES: &str = "\
 Files:
-  The log is written to <log>.partial beside the log and renamed onto it when the run ends,
-  so the log path only ever holds a finished log. Nothing is written over an input of the
-  run (the scenario file, the model file), nor over something that is not a regular file.
-  An existing log, its .partial, or a non-empty plot directory is refused unless --force.
+  The log is written to <log>.<pid>.partial beside the log (<pid> this process's id) and
+  renamed onto it when the run ends, so the log path only ever holds a finished log; <log>.lock
+  keeps a second writer of the same log out while it is written. Nothing is written over an
+  input of the run (the scenario file, the model file), over the other output (the plots
+  never go in a directory holding the log), nor over something that is not a regular file.
+  An existing log or plot directory is refused unless --force, which replaces only a
+  finished MCAP log, and only zmp's finished figures in a plot directory zmp made (a
+  non-empty directory zmp did not make is always refused).
 
   If the run fails (an I/O error, a full disk), the partial file is removed and an earlier
-  log is untouched. If it is interrupted (Ctrl-C, SIGTERM, SIGHUP: exit code 1), its log is
-  finished and renamed onto the log path, unless an earlier log is there: an interrupted
-  run never replaces one, and its finished log stays at <log>.partial. A run killed with
-  SIGKILL leaves <log>.partial holding every closed chunk: `zmp recover <log>.partial -o
-  <log>` rewrites it as a finished log.
+  log is untouched. If it is interrupted (Ctrl-C, SIGTERM, SIGHUP: exit code 1), or stopped
+  because its physics became invalid (a NaN state: exit code 1), its log is finished and
+  renamed onto the log path, unless an earlier log is there: an interrupted run never
+  replaces one, and its finished log stays at <log>.<pid>.partial. A run killed with SIGKILL
+  leaves <log>.<pid>.partial holding every closed chunk: `zmp recover <log>.<pid>.partial
+  -o <log>` rewrites it as a finished log. See docs/outputs.md.
 
   The default paths are out/<name>.mcap and out/<name>-plots, with <name> the scenario's
   name made a safe file name (letters, digits, - and _; `../../x` gives `x`).";
@@ -120,8 +127,8 @@ pub struct RunArgs {
     /// The most physics steps (ticks × substeps) the run may take.
     #[arg(long, default_value_t = zmp_sim::DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
-    /// Replace an existing log (and its .partial) and write into a non-empty plot directory,
-    /// replacing the plot files of the same names (see "Files" below).
+    /// Replace an existing finished log, and write into a plot directory zmp made, replacing
+    /// its finished figures of the same names (see "Files" below).
     #[arg(long)]
     pub force: bool,
     /// Also run the scenario with the other controller (the paper's law if the scenario
@@ -150,9 +157,9 @@ pub struct SweepArgs {
     /// waits only for the earlier ones.
     #[arg(short, long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: u16,
-    /// Write the CSV to this file instead of stdout (through `<file>.partial`, one row
+    /// Write the CSV to this file instead of stdout (through `<file>.<pid>.partial`, one row
     /// flushed as each run finishes, renamed when the sweep ends or is interrupted; refused
-    /// over the scenario file, and over an existing file unless --force).
+    /// over the scenario file or the map, and over an existing file unless --force).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Draw a robustness map (`.png` or `.svg`): the mean over seeds of --plot-figure over
@@ -165,7 +172,7 @@ pub struct SweepArgs {
     /// The most physics steps (ticks × substeps) each run may take.
     #[arg(long, default_value_t = zmp_sim::DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
-    /// Replace an existing output file or map.
+    /// Replace an existing output file or map (a finished sweep CSV, a finished figure).
     #[arg(long)]
     pub force: bool,
 }

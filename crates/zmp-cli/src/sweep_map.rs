@@ -3,13 +3,12 @@
 //! coloured on a viridis scale with the value written in it, and a colour bar. PNG or SVG by
 //! the file's extension.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde_json::Value;
-use zmp_scenario::output;
 use zmp_scenario::sweep::{Grid, Row, row};
 
 use crate::exit::Failure;
@@ -108,26 +107,21 @@ impl Map {
             .collect()
     }
 
-    /// Draws the map of `rows` to `path` (through a partial file beside it, renamed when
-    /// drawn).
+    /// Draws the map of `rows` into the file `path` (the temporary file of the map's
+    /// [`zmp_scenario::output::Pending`], renamed by the caller once drawn), the format by
+    /// its extension.
     pub fn write(&self, path: &Path, rows: &[Row]) -> Result<(), Failure> {
         register_font();
         let ext = extension(path)?;
-        let partial = PathBuf::from(format!("{}.partial.{ext}", path.display()));
         let means = self.means(rows);
         let drawn = if ext == "svg" {
-            let root = SVGBackend::new(&partial, SIZE).into_drawing_area();
+            let root = SVGBackend::new(path, SIZE).into_drawing_area();
             self.draw(&root, &means)
         } else {
-            let root = BitMapBackend::new(&partial, SIZE).into_drawing_area();
+            let root = BitMapBackend::new(path, SIZE).into_drawing_area();
             self.draw(&root, &means)
         };
-        if let Err(e) = drawn {
-            output::discard(&partial);
-            return Err(Failure::Runtime(format!("{}: {e}", path.display())));
-        }
-        output::commit(&partial, path)?;
-        Ok(())
+        drawn.map_err(|e| Failure::Runtime(format!("{}: {e}", path.display())))
     }
 
     fn draw<DB: DrawingBackend>(

@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use pythonize::pythonize;
 use zmp_scenario::log::Encoding;
+use zmp_scenario::output::{FileKind, Pending, Rules};
 use zmp_scenario::runner::Every;
 use zmp_scenario::{Flow, Loaded, Observer, Options, Scenario, Tick, assets};
 use zmp_sim::signals::{Column, Kind as SignalKind};
@@ -123,7 +124,13 @@ impl Observer for Collect {
 /// `"momentum-zero"` (see `builtin_scenarios()`). Models are `builtin:<name>` or paths
 /// relative to the file's directory (dicts and strings: the working directory).
 /// `seed` overrides the scenario's seed; `mcap` writes the same log `zmp run -o` writes (all
-/// ticks, all signals, whatever `columns` and `every` say).
+/// ticks, all signals, whatever `columns` and `every` say), by the same rules
+/// (docs/outputs.md): written beside the path and renamed when finished, never over the
+/// scenario or model file, and over an existing file only with `overwrite=True` and only if
+/// it is a finished MCAP log (otherwise a `zmp.ConfigError` before anything runs); a second
+/// writer of the same path at the same time gets a `zmp.FileError`; a run that fails leaves
+/// an earlier log as it was, and one stopped by Ctrl-C leaves its log beside an earlier one
+/// (at `<mcap>.<pid>.partial`) instead of replacing it.
 ///
 /// `columns`: the column paths to return (default: every column of the model, see
 /// `zmp.signals(joint_names)`); `every`: keep ticks 1, 1 + n, 1 + 2n, ... only (default 1,
@@ -150,7 +157,7 @@ impl Observer for Collect {
 /// `KeyboardInterrupt`. A bug that panics inside zmp is a `zmp.InternalError`, never a
 /// `PanicException`.
 #[pyfunction]
-#[pyo3(signature = (scenario, seed = None, mcap = None, *, columns = None, every = None, max_steps = None, encoding = None))]
+#[pyo3(signature = (scenario, seed = None, mcap = None, *, columns = None, every = None, max_steps = None, encoding = None, overwrite = false))]
 // One argument per Python parameter: the signature is Python's.
 #[allow(clippy::too_many_arguments)]
 pub fn run_scenario<'py>(
@@ -162,6 +169,7 @@ pub fn run_scenario<'py>(
     every: Option<&Bound<'py, PyAny>>,
     max_steps: Option<&Bound<'py, PyAny>>,
     encoding: Option<String>,
+    overwrite: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     errors::guard(|| {
         let encoding = encoding
@@ -202,9 +210,23 @@ pub fn run_scenario<'py>(
                 out
             }
         };
+        // The log goes through zmp-scenario's output rules, as `zmp run -o` does: checked
+        // and locked before the run, written beside, renamed when finished.
+        let inputs = loaded.input_files();
+        let rules = Rules {
+            inputs: &inputs,
+            others: &[],
+            replace: overwrite,
+            flag: "overwrite=True",
+        };
+        let pending = mcap
+            .as_deref()
+            .map(|p| Pending::begin(p, FileKind::Mcap, &rules))
+            .transpose()
+            .map_err(errors::scenario)?;
         let options = Options {
             seed,
-            mcap: mcap.as_deref(),
+            mcap: pending.as_ref().map(Pending::temp),
             max_steps,
             encoding,
         };
@@ -214,9 +236,21 @@ pub fn run_scenario<'py>(
             checked: Instant::now(),
             error: None,
         };
-        let outcome = py
-            .detach(|| zmp_scenario::run(&loaded, &options, &mut collect))
-            .map_err(errors::scenario)?;
+        let outcome = match py.detach(|| zmp_scenario::run(&loaded, &options, &mut collect)) {
+            Ok(o) => o,
+            // The log of a run stopped by invalid physics is finished up to that tick: kept.
+            Err(e) if e.physics_invalid() => {
+                if let Some(p) = pending {
+                    p.finish(true).map_err(errors::scenario)?;
+                }
+                return Err(errors::scenario(e));
+            }
+            Err(e) => return Err(errors::scenario(e)),
+        };
+        // An interrupted run's log replaces no earlier log: it stays beside it.
+        if let Some(p) = pending {
+            p.finish(outcome.interrupted).map_err(errors::scenario)?;
+        }
         if let Some(e) = collect.error {
             return Err(e);
         }

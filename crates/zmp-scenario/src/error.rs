@@ -97,6 +97,20 @@ impl Error {
         }
     }
 
+    /// Whether the run stopped at a tick whose physical state was not finite
+    /// ([`zmp_sim::SimError::PhysicsInvalid`]): its log, if it wrote one, is finished up to
+    /// that tick, and a front end keeps it (as it keeps an interrupted run's) and reports the
+    /// error.
+    pub fn physics_invalid(&self) -> bool {
+        matches!(
+            self,
+            Self::Simulation {
+                source: zmp_sim::SimError::PhysicsInvalid { .. },
+                ..
+            }
+        )
+    }
+
     /// A configuration error with no place in the text.
     pub fn config(origin: impl Into<String>, message: impl Into<String>) -> Self {
         Self::Config {

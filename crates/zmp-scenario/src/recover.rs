@@ -31,23 +31,20 @@ pub struct Recovered {
 }
 
 /// Reads the log `input` up to its first damage and writes what it holds to `output` as a
-/// finished log. `output` is written through its partial file and renamed when finished; it
-/// is refused if it is `input`, and if it exists unless `replace`.
+/// finished log. `output` is written through [`output::Pending`] and renamed when finished;
+/// it is refused if it is `input`, and if it exists unless `replace` (and then unless it is a
+/// finished log).
 pub fn recover(input: &Path, output: &Path, replace: bool) -> Result<Recovered> {
     log::read::open(input)?;
-    output::check(output, &[("input log", input.to_path_buf())], replace)?;
-    let (partial, file) = output::create_partial(output, replace)?;
-    let result = copy(input, &partial, file);
-    match result {
-        Ok(recovered) => {
-            output::commit(&partial, output)?;
-            Ok(recovered)
-        }
-        Err(e) => {
-            output::discard(&partial);
-            Err(e)
-        }
-    }
+    let inputs = [("input log", input.to_path_buf())];
+    let pending = output::Pending::begin(
+        output,
+        output::FileKind::Mcap,
+        &output::Rules::cli(&inputs, replace),
+    )?;
+    let recovered = copy(input, pending.temp(), pending.open()?)?;
+    pending.commit()?;
+    Ok(recovered)
 }
 
 fn copy(input: &Path, partial: &Path, file: std::fs::File) -> Result<Recovered> {

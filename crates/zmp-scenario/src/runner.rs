@@ -13,7 +13,7 @@ use std::path::Path;
 
 use zmp_sim::{DEFAULT_MAX_STEPS, Event, Sample};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::expect::Verdict;
 use crate::log::{Encoding, Log};
 use zmp_sim::ResolvedModel;
@@ -178,7 +178,7 @@ fn metadata(
     let m = &model.model;
     let mut meta = BTreeMap::from([
         ("scenario".into(), loaded.scenario.scenario.name.clone()),
-        ("source".into(), loaded.origin.clone()),
+        ("source".into(), loaded.source_name()),
         ("seed".into(), c.seed.to_string()),
         ("zmp_version".into(), env!("CARGO_PKG_VERSION").into()),
         ("model".into(), model.reference.clone()),
@@ -203,7 +203,9 @@ fn metadata(
 /// `options.mcap` if given, in `options.encoding` or else the scenario's `[output]
 /// encoding`. The observer may stop the run; the log is finished either way.
 /// A run of no tick or of more than `options.max_steps` physics steps is refused as a
-/// configuration error naming the key.
+/// configuration error naming the key. A run whose physical state stops being finite ends at
+/// that tick with a simulation error ([`Error::physics_invalid`]); its log is finished up to
+/// that tick.
 pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) -> Result<Outcome> {
     let mut loaded = loaded.clone();
     if let Some(seed) = options.seed {
@@ -212,6 +214,9 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
     let figures = loaded.figures()?;
     let model = loaded.model()?;
     let mut sim = loaded.simulation(&model, options.max_steps)?;
+    if options.mcap.is_some() {
+        loaded.check_encoding(&model, options.encoding)?;
+    }
     let metadata = metadata(&loaded, &model, &figures);
     let mut log = match options.mcap {
         Some(path) => Some(Log::create(
@@ -259,6 +264,17 @@ pub fn run(loaded: &Loaded, options: &Options<'_>, observer: &mut dyn Observer) 
         log.finish()?;
     }
     result?;
+    // The tick whose state is not finite ended the run (its `physics_invalid` event is in
+    // the log, finished up to it): an error, never a summary of NaNs.
+    if let Some(zmp_sim::SimError::PhysicsInvalid { time, what }) = sim.physics_invalid() {
+        return Err(Error::Simulation {
+            origin: loaded.origin.clone(),
+            source: zmp_sim::SimError::PhysicsInvalid {
+                time: *time,
+                what: what.clone(),
+            },
+        });
+    }
     let summary = summary.finish(sim.events());
     let verdicts = summary.check(&loaded.scenario.expect);
     Ok(Outcome {

@@ -78,15 +78,19 @@ pub struct Loaded {
     pub origin: String,
     /// Whether `text` is the source the user wrote (so error locations refer to it).
     has_source: bool,
+    /// The scenario file it was read from (`None` for a built-in, a string, a dict).
+    file: Option<PathBuf>,
 }
 
 /// Loads a scenario by path, or by built-in name if no such file exists.
 pub fn load(arg: &str) -> Result<Loaded> {
     let path = Path::new(arg);
     if path.exists() {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = read_text(path)?;
         let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        return parse(&text, arg, Some(base_dir));
+        let mut loaded = parse(&text, arg, Some(base_dir))?;
+        loaded.file = Some(path.to_path_buf());
+        return Ok(loaded);
     }
     match assets::scenario(arg) {
         Some(asset) => parse(asset.text, &format!("{BUILTIN_PREFIX}{}", asset.name), None),
@@ -97,9 +101,62 @@ pub fn load(arg: &str) -> Result<Loaded> {
     }
 }
 
+/// The text of the scenario file `path`: a directory or a device is refused before it is
+/// read (a FIFO is read: `zmp run <(...)`), and text that is not UTF-8 is refused at the
+/// line, column and byte offset of its first bad byte. Both are configuration errors.
+fn read_text(path: &Path) -> Result<String> {
+    let origin = path.display().to_string();
+    let m = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+    #[cfg(unix)]
+    let device = {
+        use std::os::unix::fs::FileTypeExt;
+        m.file_type().is_char_device() || m.file_type().is_block_device()
+    };
+    #[cfg(not(unix))]
+    let device = false;
+    if m.is_dir() || device {
+        let what = if m.is_dir() { "a directory" } else { "a device" };
+        return Err(Error::config(
+            origin,
+            format!("is {what}, not a scenario file (a TOML file, or a built-in name: `zmp list`)"),
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let text = String::from_utf8_lossy(&bytes[..offset]);
+        let mut at = locate(&text, offset, None);
+        at.key = key_at(&text, offset);
+        Error::Config {
+            origin,
+            at: Some(at),
+            message: format!(
+                "not UTF-8: byte {offset} (0x{:02x}) is not valid UTF-8; a scenario is UTF-8 \
+                 text",
+                bytes.get(offset).copied().unwrap_or_default()
+            ),
+        }
+    })
+}
+
 /// Parses scenario text; `origin` names it in errors; relative model paths resolve against
 /// `base_dir` (`None`: only `builtin:` models are allowed).
 pub fn parse(text: &str, origin: &str, base_dir: Option<PathBuf>) -> Result<Loaded> {
+    // Said of the document, not of whichever key happens to come first.
+    if DeTable::parse(text).is_ok_and(|root| !root.get_ref().contains_key("scenario")) {
+        return Err(Error::Config {
+            origin: origin.to_owned(),
+            at: Some(Location {
+                line: 1,
+                column: 1,
+                key: None,
+            }),
+            message: "no `[scenario]` table: a scenario has one, with at least its `name` \
+                      (`[scenario]` then `name = \"...\"`)"
+                .to_owned(),
+        });
+    }
     let scenario: Scenario = toml::from_str(text).map_err(|e| Error::Config {
         origin: origin.to_owned(),
         at: e
@@ -113,6 +170,7 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<PathBuf>) -> Result<Load
         base_dir,
         origin: origin.to_owned(),
         has_source: true,
+        file: None,
     };
     loaded.figures()?;
     Ok(loaded)
@@ -145,6 +203,7 @@ impl Loaded {
             base_dir: self.base_dir.clone(),
             origin: self.origin.clone(),
             has_source: false,
+            file: self.file.clone(),
         };
         let text = toml::to_string(&counterpart.scenario).unwrap_or_default();
         (
@@ -166,7 +225,37 @@ impl Loaded {
             base_dir,
             origin: origin.to_owned(),
             has_source: false,
+            file: None,
         }
+    }
+
+    /// The files a run of this scenario reads, which no output of the run may replace
+    /// ([`crate::output`]): the scenario file (if it was read from one) and the model file
+    /// (unless it is `builtin:`), resolved as [`Self::model`] resolves it.
+    pub fn input_files(&self) -> Vec<(&'static str, PathBuf)> {
+        let mut out = Vec::new();
+        if let Some(file) = &self.file {
+            out.push(("scenario file", file.clone()));
+        }
+        let model = &self.scenario.sim.model;
+        if !model.to_string_lossy().starts_with(zmp_sim::builtin::PREFIX) {
+            let path = self
+                .base_dir
+                .as_deref()
+                .map_or_else(|| model.clone(), |base| base.join(model));
+            out.push(("model file", path));
+        }
+        out
+    }
+
+    /// The scenario's name in a log's metadata (`source`): its file's name (`taps.toml`,
+    /// never the path as typed, so the same run from another directory writes the same
+    /// bytes), `builtin:<name>`, `<string>` or `<dict>`.
+    pub fn source_name(&self) -> String {
+        self.file
+            .as_deref()
+            .and_then(Path::file_name)
+            .map_or_else(|| self.origin.clone(), |n| n.to_string_lossy().into_owned())
     }
 
     /// The figures to draw: those `[scenario] figures` declares, or the defaults for this
@@ -208,6 +297,34 @@ impl Loaded {
         }
     }
 
+    /// Checks that the log of a run on `model` can be written in `encoding` (`None`: the
+    /// scenario's `[output] encoding`): in protobuf, every message is derived from the
+    /// signal table and the model's joint names, which must be protobuf identifiers. Refused
+    /// as a configuration error at `output.encoding`, so `zmp validate` finds it before `zmp
+    /// run` would fail to create the log.
+    pub fn check_encoding(&self, model: &ResolvedModel, encoding: Option<Encoding>) -> Result<()> {
+        if encoding.unwrap_or(self.scenario.output.encoding) != Encoding::Protobuf {
+            return Ok(());
+        }
+        let joints = model.model.joint_names();
+        for topic in zmp_sim::signals::topics() {
+            let refused = |why: String| {
+                self.key_error(
+                    "output.encoding",
+                    format!("the protobuf log cannot be written for this model: {why}"),
+                )
+            };
+            let schema =
+                zmp_sim::signals::schema(topic, &joints).map_err(|e| refused(e.to_string()))?;
+            let message = format!(
+                "zmp.{}",
+                crate::log::proto::type_name(topic.trim_start_matches('/'))
+            );
+            crate::log::proto::from_json_schema(&message, &schema).map_err(refused)?;
+        }
+        Ok(())
+    }
+
     /// Resolves and loads `sim.model`: `builtin:<name>`, or a path relative to the
     /// scenario's file.
     pub fn model(&self) -> Result<ResolvedModel> {
@@ -234,7 +351,7 @@ impl Loaded {
             }
             SimError::MissingPoint { .. } => self.key_error("sim.disturbances", e.to_string()),
             SimError::Controller(c) => self.key_error(controller_key(&c), e.to_string()),
-            SimError::Physics(_) => Error::Simulation {
+            SimError::Physics(_) | SimError::PhysicsInvalid { .. } => Error::Simulation {
                 origin: self.origin.clone(),
                 source: e,
             },

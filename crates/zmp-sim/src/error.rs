@@ -70,6 +70,18 @@ pub enum SimError {
     /// The physics engine refused to build a joint.
     #[error("the physics engine refused joint `{0}` (would it close a loop?)")]
     Physics(String),
+    /// The simulated state became NaN or infinite at `time` (see
+    /// [`crate::Simulation::physics_invalid`]).
+    #[error(
+        "the physics became invalid at t = {time:.3} s ({what} is not finite): the run stopped \
+         at that tick, and nothing after it would mean anything"
+    )]
+    PhysicsInvalid {
+        /// Simulated time of the tick, s.
+        time: f64,
+        /// What is not finite.
+        what: String,
+    },
 }
 
 impl SimError {

@@ -41,7 +41,13 @@ impl Faults {
         let mut active = Vec::with_capacity(faults.len());
         for (index, fault) in faults.iter().enumerate() {
             let (joint, sensor) = match (&fault.joint, fault.cell) {
-                (Some(name), _) => (joint_index(name)?, format!("{name}_encoder")),
+                // Located at the fault's own key, not at `joints.<name>`.
+                (Some(name), _) => (
+                    joint_index(name).map_err(|e| {
+                        crate::SimError::config(format!("faults[{index}].joint"), e.to_string())
+                    })?,
+                    format!("{name}_encoder"),
+                ),
                 (None, Some(cell)) => (0, format!("fsr_{cell}")),
                 (None, None) => (0, "all".to_string()),
             };

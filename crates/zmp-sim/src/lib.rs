@@ -62,7 +62,8 @@ mod world;
 pub use builtin::ResolvedModel;
 pub use config::{
     AnkleControl, Disturbance, EncoderConfig, FallConfig, FaultKind, FsrConfig, GroundConfig,
-    JointConfig, MotorConfig, SensorConfig, SensorFault, ServoConfig, SimConfig, Waveform, ZmpMode,
+    JointConfig, MAX_FORCE, MAX_TORQUE, MotorConfig, SensorConfig, SensorFault, ServoConfig,
+    SimConfig, Waveform, ZmpMode,
 };
 pub use error::SimError;
 pub use model::RobotModel;

@@ -181,6 +181,14 @@ pub enum EventKind {
         /// The sensor.
         sensor: String,
     },
+    /// The simulated state stopped being finite: the run ends at this tick
+    /// ([`crate::Simulation::physics_invalid`]).
+    PhysicsInvalid {
+        /// The body (`the foot`, `the link of joint \`knee\``).
+        body: String,
+        /// Its quantity that is not finite (`position`, `linear velocity`, ...).
+        quantity: String,
+    },
 }
 
 /// A timed event.

@@ -207,6 +207,22 @@ impl World {
             .unwrap_or_default()
     }
 
+    /// The first body whose state is not finite (`bodies[i]`) and which part of it (its
+    /// position, orientation, linear or angular velocity); `None` if every body's is.
+    pub fn non_finite(&self) -> Option<(usize, &'static str)> {
+        (0..self.bodies.len()).find_map(|i| {
+            let rb = self.body(i);
+            [
+                ("position", rb.translation().is_finite()),
+                ("orientation", rb.rotation().is_finite()),
+                ("linear velocity", rb.linvel().is_finite()),
+                ("angular velocity", rb.angvel().is_finite()),
+            ]
+            .into_iter()
+            .find_map(|(what, finite)| (!finite).then_some((i, what)))
+        })
+    }
+
     pub fn body(&self, i: usize) -> &RigidBody {
         &self.pw.bodies[self.bodies[i]]
     }

@@ -9,10 +9,6 @@ mod run;
 mod sweep;
 mod validate;
 
-use std::path::{Path, PathBuf};
-
-use zmp_scenario::Loaded;
-
 use crate::cli::Command;
 use crate::exit::Failure;
 
@@ -35,23 +31,4 @@ pub fn dispatch(command: Command) -> Result<(), Failure> {
         } => recover::recover(&input, &output, force),
         Command::Sweep(args) => sweep::sweep(&args),
     }
-}
-
-/// The files a run of the scenario `arg` reads, which no output may replace: the scenario
-/// file (unless `arg` named a built-in) and the model file (unless it is `builtin:`), the
-/// model resolved as the scenario library resolves it (relative to the scenario's file).
-fn inputs(arg: &str, loaded: &Loaded) -> Vec<(&'static str, PathBuf)> {
-    let mut out = Vec::new();
-    if Path::new(arg).exists() {
-        out.push(("scenario file", PathBuf::from(arg)));
-    }
-    let model = &loaded.scenario.sim.model;
-    if !model.to_string_lossy().starts_with("builtin:") {
-        let path = loaded
-            .base_dir
-            .as_deref()
-            .map_or_else(|| model.clone(), |base| base.join(model));
-        out.push(("model file", path));
-    }
-    out
 }

@@ -4,14 +4,17 @@ use std::path::Path;
 
 use zmp_scenario::figures;
 use zmp_scenario::log::Series;
-use zmp_scenario::output;
+use zmp_scenario::output::{self, Rules};
 
 use crate::exit::Failure;
 use crate::plots;
 
-/// Reads `log` and writes its figures into `dir` (a non-empty `dir` only with `force`).
+/// Reads `log` and writes its figures into `dir` (under [`output::write_dir`]'s rules: an
+/// existing directory of plots only with `force`).
 pub fn plot(log: &Path, dir: &Path, force: bool) -> Result<(), Failure> {
-    output::check_dir(dir, force)?;
+    let inputs = [("log", log.to_path_buf())];
+    let rules = Rules::cli(&inputs, force);
+    output::check_dir(dir, &rules)?;
     let series = Series::read(log)?;
     if series.time.is_empty() {
         return Err(Failure::Config(format!(
@@ -53,8 +56,7 @@ pub fn plot(log: &Path, dir: &Path, force: bool) -> Result<(), Failure> {
         scenario: &loaded.scenario,
         figures: &figures,
     };
-    let inputs = [("log", log.to_path_buf())];
-    for p in output::write_dir(dir, &inputs, force, |tmp| plots::write_all(&input, tmp))? {
+    for p in output::write_dir(dir, &rules, |tmp| plots::write_all(&input, tmp))? {
         println!("{}", p.display());
     }
     Ok(())

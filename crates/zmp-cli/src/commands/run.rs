@@ -3,9 +3,9 @@
 //! [`super::observe`]).
 //!
 //! Files (the rules are in [`zmp_scenario::output`] and `zmp run --help`): the log is written
-//! to `<log>.partial` and renamed onto the log path when the run ends; nothing is written
-//! over an input of the run; an existing log or a non-empty plot directory needs `--force`;
-//! an interrupted run never replaces an earlier log.
+//! to `<log>.<pid>.partial` and renamed onto the log path when the run ends; nothing is
+//! written over an input of the run or over the other output; an existing log or plot
+//! directory needs `--force`; an interrupted run never replaces an earlier log.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use zmp_scenario::log::Series;
-use zmp_scenario::output;
+use zmp_scenario::output::{self, FileKind, Rules};
 use zmp_scenario::runner::Decimated;
 use zmp_scenario::{Loaded, Options, Outcome, assets};
 
@@ -35,18 +35,22 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     let mcap = args
         .output
         .unwrap_or_else(|| PathBuf::from(format!("out/{file_stem}.mcap")));
-    let mut inputs = super::inputs(&name, &loaded);
-    output::check(&mcap, &inputs, args.force)?;
     let plot_dir = (!args.no_plots).then(|| {
         args.plots
             .unwrap_or_else(|| PathBuf::from(format!("out/{file_stem}-plots")))
     });
+    let mut inputs = loaded.input_files();
+    let log_other = [("log", mcap.clone())];
+    let dir_other: Vec<_> = plot_dir.iter().map(|d| ("plot directory", d.clone())).collect();
+    // Both refused before anything runs; the log is locked until it is renamed.
     if let Some(dir) = &plot_dir {
-        output::check_dir(dir, args.force)?;
+        output::check_dir(dir, &Rules::cli(&inputs, args.force).with_others(&log_other))?;
     }
-    // After the check an earlier log is there only with --force.
-    let earlier = mcap.exists();
-    let partial = output::partial_path(&mcap);
+    let pending = output::Pending::begin(
+        &mcap,
+        FileKind::Mcap,
+        &Rules::cli(&inputs, args.force).with_others(&dir_other),
+    )?;
     let stop = stop_flag();
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(0)
@@ -65,7 +69,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     };
     let options = Options {
         seed: args.seed,
-        mcap: Some(&partial),
+        mcap: Some(pending.temp()),
         max_steps: args.max_steps,
         encoding: args.encoding,
     };
@@ -73,20 +77,22 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     progress.bar.finish_and_clear();
     let outcome = match outcome {
         Ok(o) => o,
-        Err(e) => {
-            // A failed run's log is not a log: the partial file goes, an earlier log stays.
-            output::discard(&partial);
-            return Err(e.into());
+        // Stopped at the tick the physics became invalid: its log, finished up to that tick,
+        // is kept as an interrupted run's is.
+        Err(e) if e.physics_invalid() => {
+            let kept = pending.finish(true)?;
+            return Err(Failure::Runtime(format!(
+                "{e}; {} holds the run up to that tick, with a `physics_invalid` event",
+                kept.path.display()
+            )));
         }
+        // A failed run's log is not a log: dropping `pending` removes it, an earlier log
+        // stays.
+        Err(e) => return Err(e.into()),
     };
     // An interrupted run never replaces an earlier log: its finished log stays beside it.
-    let kept_beside = outcome.interrupted && earlier;
-    let log = if kept_beside {
-        partial.clone()
-    } else {
-        output::commit(&partial, &mcap)?;
-        mcap.clone()
-    };
+    let finished = pending.finish(outcome.interrupted)?;
+    let (log, kept_beside) = (finished.path, finished.kept_beside);
     inputs.push(("log", log.clone()));
     let mut plot_files = Vec::new();
     if let (Some(plot), Some(dir)) = (&progress.plot, plot_dir) {
@@ -101,9 +107,8 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             scenario: &loaded.scenario,
             figures: &figures,
         };
-        plot_files = output::write_dir(&dir, &inputs, args.force, |tmp| {
-            plots::write_all(&input, tmp)
-        })?;
+        let rules = Rules::cli(&inputs, args.force).with_others(&log_other);
+        plot_files = output::write_dir(&dir, &rules, |tmp| plots::write_all(&input, tmp))?;
     }
     let compared = if args.compare && !outcome.interrupted {
         let (other, label) = loaded.counterpart();

@@ -6,12 +6,12 @@
 
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 
 use indicatif::{ProgressBar, ProgressStyle};
-use zmp_scenario::output;
+use zmp_scenario::output::{self, FileKind, Rules};
 use zmp_scenario::sweep::{self, Grid, Point, Row};
 
 use super::observe::{Progress, stop_flag};
@@ -44,18 +44,32 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .map(|p| sweep_map::Map::new(p, &grid, &header, &args.plot_figure))
         .transpose()?;
     let points = sweep::plan(&base, &grid, args.max_steps)?;
-    let inputs = super::inputs(&args.scenario, &base);
-    for target in [&args.output, &args.plot].into_iter().flatten() {
-        // Refused before anything runs.
-        output::check(target, &inputs, args.force)?;
+    let inputs = base.input_files();
+    let csv_other: Vec<_> = args.output.iter().map(|p| ("CSV", p.clone())).collect();
+    let map_other: Vec<_> = args.plot.iter().map(|p| ("--plot map", p.clone())).collect();
+    let rules = Rules::cli(&inputs, args.force);
+    // Both refused before anything runs, and locked until they are renamed.
+    let map_kind = args.plot.as_deref().map(map_kind).transpose()?;
+    if let (Some(p), Some(kind)) = (&args.plot, map_kind) {
+        output::check_file(p, kind, &rules.with_others(&csv_other))?;
     }
-    let earlier = args.output.as_deref().is_some_and(Path::exists);
-    let (partial, sink): (Option<PathBuf>, Box<dyn Write>) = match &args.output {
-        Some(p) => {
-            let (partial, file) = output::create_partial(p, args.force)?;
-            (Some(partial), Box::new(file))
-        }
-        None => (None, Box::new(std::io::stdout())),
+    let pending = args
+        .output
+        .as_deref()
+        .map(|p| output::Pending::begin(p, FileKind::Csv, &rules.with_others(&map_other)))
+        .transpose()?;
+    let map_pending = match (&args.plot, map_kind) {
+        (Some(p), Some(kind)) => Some(output::Pending::begin(
+            p,
+            kind,
+            &rules.with_others(&csv_other),
+        )?),
+        _ => None,
+    };
+    let partial = pending.as_ref().map(|p| p.temp().to_path_buf());
+    let sink: Box<dyn Write> = match &pending {
+        Some(p) => Box::new(p.open()?),
+        None => Box::new(std::io::stdout()),
     };
     let written = partial.clone();
     let write_err = move |e: csv::Error| -> Failure {
@@ -83,28 +97,16 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     });
     bar.finish_and_clear();
     drop(csv);
-    let ended = match ended {
-        Ok(e) => e,
-        Err(e) => {
-            // A failed write: the file is not a table of rows.
-            if let Some(p) = &partial {
-                output::discard(p);
-            }
-            return Err(e);
-        }
-    };
+    // A failed write (the file is not a table of rows): dropping `pending` removes it.
+    let ended = ended?;
     // An interrupted sweep never replaces an earlier file: its rows stay beside it.
-    let kept_beside = ended.interrupted && earlier;
-    let file = match (&args.output, &partial) {
-        (Some(target), Some(partial)) if !kept_beside => {
-            output::commit(partial, target)?;
-            Some(target.clone())
-        }
-        (_, p) => p.clone(),
-    };
+    let finished = pending.map(|p| p.finish(ended.interrupted)).transpose()?;
+    let kept_beside = finished.as_ref().is_some_and(|f| f.kept_beside);
+    let file = finished.map(|f| f.path);
     // The map of the finished rows, if any finished.
-    if let (Some(map), Some(path), false) = (&map, &args.plot, ended.rows.is_empty()) {
-        map.write(path, &ended.rows)?;
+    if let (Some(map), Some(p), false) = (&map, map_pending, ended.rows.is_empty()) {
+        map.write(p.temp(), &ended.rows)?;
+        p.commit()?;
     }
     let total = points.len();
     let place = file.map_or_else(|| "stdout".to_owned(), |p| p.display().to_string());
@@ -210,5 +212,15 @@ fn run_points(
         }
         ended.interrupted |= stop.load(Ordering::Relaxed);
         Ok(ended)
+    })
+}
+
+/// The kind of the map `path` names by its extension (`.svg` or `.png`).
+fn map_kind(path: &Path) -> Result<FileKind, Failure> {
+    FileKind::of_image(path).ok_or_else(|| {
+        Failure::Config(format!(
+            "{}: --plot draws an .svg or a .png file",
+            path.display()
+        ))
     })
 }

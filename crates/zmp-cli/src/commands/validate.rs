@@ -31,6 +31,7 @@ fn check(scenario: &str, max_steps: u64) -> Result<Valid, Failure> {
     let loaded = zmp_scenario::load(scenario)?;
     let model = loaded.model()?;
     let sim = loaded.simulation(&model, max_steps)?;
+    loaded.check_encoding(&model, None)?;
     Ok(Valid {
         scenario: loaded.origin.clone(),
         name: loaded.scenario.scenario.name.clone(),

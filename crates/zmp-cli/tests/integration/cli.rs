@@ -412,9 +412,10 @@ fn interrupt_leaves_a_finished_log() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // The log is written to `int.mcap.partial` and renamed onto `int.mcap` when the run ends.
+    // The log is written to `int.mcap.<pid>.partial` and renamed onto `int.mcap` when the
+    // run ends.
     let log = dir.path().join("int.mcap");
-    let partial = dir.path().join("int.mcap.partial");
+    let partial = dir.path().join(format!("int.mcap.{}.partial", child.id()));
     let start = std::time::Instant::now();
     while std::fs::metadata(&partial).map_or(true, |m| m.len() < 100_000) {
         assert!(start.elapsed().as_secs() < 120, "the run never got going");

@@ -37,7 +37,8 @@ fn killed_log_reads_back(encoding: &str) {
         ],
         dir.path(),
     );
-    let partial = dir.path().join("k.mcap.partial");
+    let partial = common::temp_of(dir.path(), "k.mcap", &child);
+    let partial_name = partial.file_name().unwrap().to_str().unwrap().to_owned();
     wait_for_size(&partial, 400_000);
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
@@ -58,7 +59,7 @@ fn killed_log_reads_back(encoding: &str) {
         "the standard reader got {read} messages ({error:?})"
     );
 
-    let o = zmp(&["recover", "k.mcap.partial", "-o", "r.mcap"], dir.path());
+    let o = zmp(&["recover", &partial_name, "-o", "r.mcap"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains(&format!("kept {read} messages in ")), "{out}");
@@ -87,7 +88,7 @@ fn killed_log_reads_back(encoding: &str) {
         "every message, and a proper end"
     );
 
-    let o = zmp(&["plot", "k.mcap.partial", "-o", "plots"], dir.path());
+    let o = zmp(&["plot", &partial_name, "-o", "plots"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("warning") && stderr(&o).contains("truncated"),
@@ -114,7 +115,7 @@ fn sigterm_and_sighup_end_a_run_with_a_finished_log() {
             &["run", "long.toml", "-o", "s.mcap", "--no-plots"],
             dir.path(),
         );
-        wait_for_size(&dir.path().join("s.mcap.partial"), 100_000);
+        wait_for_size(&common::temp_of(dir.path(), "s.mcap", &child), 100_000);
         signal(&child, sig);
         let out = child.wait_with_output().unwrap();
         assert_eq!(out.status.code(), Some(1), "SIG{sig}: {}", stderr(&out));
@@ -130,12 +131,12 @@ fn sigterm_and_sighup_end_a_run_with_a_finished_log() {
         let count = summary.stats.unwrap().message_count;
         assert!(count > 0);
         assert_eq!(stream(&bytes), (count as usize, None), "SIG{sig}");
-        assert!(!dir.path().join("s.mcap.partial").exists());
+        assert_eq!(common::leftovers(dir.path()), Vec::<String>::new());
     }
 }
 
 /// An interrupted run (even with --force) leaves an earlier log as it was: its own finished
-/// log stays at `<log>.partial`, which the message names.
+/// log stays at `<log>.<pid>.partial`, which the message names.
 #[test]
 fn an_interrupted_run_never_replaces_an_earlier_log() {
     let dir = tempfile::tempdir().unwrap();
@@ -151,18 +152,19 @@ fn an_interrupted_run_never_replaces_an_earlier_log() {
         &["run", "long.toml", "-o", "x.mcap", "--no-plots", "--force"],
         dir.path(),
     );
-    wait_for_size(&dir.path().join("x.mcap.partial"), 100_000);
+    let kept = common::temp_of(dir.path(), "x.mcap", &child);
+    wait_for_size(&kept, 100_000);
     signal(&child, "INT");
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     let e = stderr(&out);
     assert!(
-        e.contains("x.mcap.partial holds the run up to the stop"),
+        e.contains(&format!("{} holds the run up to the stop", kept.file_name().unwrap().to_str().unwrap())),
         "{e}"
     );
     assert!(e.contains("is not replaced by an interrupted run"), "{e}");
     assert_eq!(std::fs::read(dir.path().join("x.mcap")).unwrap(), earlier);
-    let kept = std::fs::read(dir.path().join("x.mcap.partial")).unwrap();
+    let kept = std::fs::read(&kept).unwrap();
     assert!(
         mcap::Summary::read(&kept).unwrap().is_some(),
         "a finished log"

@@ -10,9 +10,11 @@ mod common;
 
 mod cli;
 mod completions_and_json;
+mod config_errors;
 mod figures;
 mod hostile_model;
 mod killed_runs;
+mod output_contract;
 mod output_safety;
 mod run_limits;
 mod sweep;

@@ -93,7 +93,10 @@ fn an_existing_log_or_plot_directory_is_replaced_only_with_force() {
     let o = zmp(&["run", "s.toml", "-o", "x.mcap", "--no-plots"], dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("x.mcap: already exists: refusing to replace it (--force replaces it)"),
+        stderr(&o).contains(
+            "x.mcap: already exists: refusing to replace it (--force replaces a finished MCAP \
+             log)"
+        ),
         "{}",
         stderr(&o)
     );
@@ -101,10 +104,23 @@ fn an_existing_log_or_plot_directory_is_replaced_only_with_force() {
         std::fs::read(dir.path().join("x.mcap")).unwrap(),
         b"an earlier log"
     );
-    let o = zmp(
-        &["run", "s.toml", "-o", "x.mcap", "--no-plots", "--force"],
-        dir.path(),
+    // Not a finished log: even --force keeps it.
+    let force = ["run", "s.toml", "-o", "x.mcap", "--no-plots", "--force"];
+    let o = zmp(&force, dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("x.mcap: is not a finished MCAP log"),
+        "{}",
+        stderr(&o)
     );
+    assert_eq!(
+        std::fs::read(dir.path().join("x.mcap")).unwrap(),
+        b"an earlier log"
+    );
+    std::fs::remove_file(dir.path().join("x.mcap")).unwrap();
+    let o = zmp(&force[..5], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = zmp(&force, dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
         std::fs::read(dir.path().join("x.mcap"))
@@ -112,12 +128,24 @@ fn an_existing_log_or_plot_directory_is_replaced_only_with_force() {
             .starts_with(mcap::MAGIC)
     );
 
-    // A non-empty plot directory: refused, then --force replaces the plots and keeps the rest.
-    std::fs::create_dir(dir.path().join("p")).unwrap();
+    // A non-empty directory zmp did not make: refused, even with --force.
+    std::fs::create_dir(dir.path().join("mine")).unwrap();
+    std::fs::write(dir.path().join("mine/notes.txt"), "mine").unwrap();
+    let o = zmp(&["plot", "x.mcap", "-o", "mine", "--force"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("mine: is a directory zmp did not make"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read_dir(dir.path().join("mine")).unwrap().count(), 1);
+    // A plot directory zmp made: refused, then --force replaces the plots and keeps the rest.
+    let o = zmp(&["plot", "x.mcap", "-o", "p"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     std::fs::write(dir.path().join("p/notes.txt"), "mine").unwrap();
     let o = zmp(&["plot", "x.mcap", "-o", "p"], dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("p: is not empty"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("p: already holds plots"), "{}", stderr(&o));
     let o = zmp(&["plot", "x.mcap", "-o", "p", "--force"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(
@@ -125,16 +153,16 @@ fn an_existing_log_or_plot_directory_is_replaced_only_with_force() {
         "mine"
     );
     assert!(dir.path().join("p/fig10_momentum.svg").is_file());
-    assert!(!dir.path().join("p.partial").exists());
+    assert_eq!(common::leftovers(dir.path()), Vec::<String>::new());
 
     // A sweep's CSV likewise.
-    std::fs::write(dir.path().join("rows.csv"), "earlier").unwrap();
+    std::fs::write(dir.path().join("rows.csv"), "index,seed\nearlier\n").unwrap();
     let sweep = ["sweep", "s.toml", "--set", "sim.seed=1,2", "-o", "rows.csv"];
     let o = zmp(&sweep, dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert_eq!(
         std::fs::read_to_string(dir.path().join("rows.csv")).unwrap(),
-        "earlier"
+        "index,seed\nearlier\n"
     );
     let o = zmp(&[&sweep[..], &["--force"]].concat(), dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -162,8 +190,11 @@ fn a_device_is_refused_as_a_log_and_nothing_is_left_beside_it() {
 #[test]
 fn a_failed_write_names_the_file_and_the_os_error_and_keeps_the_earlier_log() {
     let dir = tempfile::tempdir().unwrap();
+    scenario(dir.path(), "short.toml", "s", 0.05);
+    let o = zmp(&["run", "short.toml", "-o", "x.mcap", "--no-plots"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let earlier = std::fs::read(dir.path().join("x.mcap")).unwrap();
     scenario(dir.path(), "s.toml", "s", 60.0);
-    std::fs::write(dir.path().join("x.mcap"), "an earlier log").unwrap();
     let o = std::process::Command::new("sh")
         .arg("-c")
         .arg(format!(
@@ -174,16 +205,13 @@ fn a_failed_write_names_the_file_and_the_os_error_and_keeps_the_earlier_log() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
     assert!(
-        stderr(&o).contains("x.mcap.partial: File too large (os error 27)"),
-        "{}",
-        stderr(&o)
+        e.contains("x.mcap.") && e.contains(".partial: File too large (os error 27)"),
+        "{e}"
     );
-    assert_eq!(
-        std::fs::read(dir.path().join("x.mcap")).unwrap(),
-        b"an earlier log"
-    );
-    assert!(!dir.path().join("x.mcap.partial").exists());
+    assert_eq!(std::fs::read(dir.path().join("x.mcap")).unwrap(), earlier);
+    assert_eq!(common::leftovers(dir.path()), Vec::<String>::new());
 }
 
 /// `zmp plot` refuses a device, a directory and a file that is not MCAP before reading it

@@ -73,7 +73,7 @@ fn two_keys_two_values_two_seeds_on_two_threads_give_eight_rows_in_grid_order() 
         std::fs::read(d.join("j1.csv")).unwrap(),
         std::fs::read(d.join("j2.csv")).unwrap()
     );
-    assert!(!d.join("j2.csv.partial").exists());
+    assert_eq!(common::leftovers(d), Vec::<String>::new());
 }
 
 #[test]
@@ -161,12 +161,12 @@ fn sigint_mid_sweep_keeps_every_finished_row() {
         d,
     );
     // The header and at least three rows.
-    wait_for_lines(&d.join("rows.csv.partial"), 4);
+    wait_for_lines(&common::temp_of(d, "rows.csv", &child), 4);
     signal(&child, "INT");
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("interrupted: "), "{}", stderr(&o));
-    assert!(!d.join("rows.csv.partial").exists());
+    assert_eq!(common::leftovers(d), Vec::<String>::new());
     let (header, rows) = read_csv(&d.join("rows.csv"));
     assert!(rows.len() >= 3 && rows.len() < 100, "{} rows", rows.len());
     assert!(

@@ -414,6 +414,7 @@ def run_scenario(
     every: Optional[int] = None,
     max_steps: Optional[int] = None,
     encoding: Optional[Literal["json", "protobuf"]] = None,
+    overwrite: bool = False,
 ) -> RunResult:
     """Run a scenario (a dict with the TOML structure, a TOML text, a path, or a built-in name)
     in the rapier simulation exactly as ``zmp run`` does (paper Sections 3-4), the interpreter
@@ -421,7 +422,9 @@ def run_scenario(
     "joint_names": [...], "events": [...], "summary": {...}, "expectations": [...],
     "fall_time": float | None, "metadata": {...}}``; SI units; the samples are float64 but
     ``sim.status`` (uint32) and ``sim.fallen`` (bool). ``mcap``
-    writes the log ``zmp run -o`` writes. ``columns`` selects the sample columns returned,
+    writes the log ``zmp run -o`` writes, by the same rules (docs/outputs.md): written beside
+    and renamed when finished, never over the scenario or the model, over an existing file
+    only with ``overwrite=True`` and only if it is a finished MCAP log. ``columns`` selects the sample columns returned,
     ``every`` keeps every n-th tick (memory: 8 bytes per column per kept tick), ``max_steps``
     bounds ticks x substeps, ``encoding`` (``"json"`` or ``"protobuf"``) replaces the
     scenario's ``[output] encoding`` of the log. Raises ConfigError for a bad scenario or keyword (a dict's error

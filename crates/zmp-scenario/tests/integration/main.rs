@@ -10,6 +10,7 @@ mod controller_goals;
 mod encoding;
 mod foxglove;
 mod limits;
+mod output;
 mod scenario;
 mod sensor_faults;
 mod summary_online;

@@ -137,6 +137,24 @@ fn non_negative(field: &str, v: f64) -> Result<(), crate::SimError> {
     }
 }
 
+/// The largest force a scenario may apply (a disturbance's `|force|`, an impulse's
+/// `|impulse| / dt`), N.
+///
+/// Why a bound: the simulator integrates in f64, and a force enters the state as a velocity
+/// increment `F dt / m` that the contact model then squares and multiplies by stiffnesses of
+/// ~1e5 N/m; a tap of 1e308 N overflows to infinity in its first tick and turns every state
+/// after it to NaN (the run used to end "fell at 0.551 s" with exit 0). 1e6 N is a thousand
+/// times the weight of a 100 kg robot, far beyond any force the robots zmp simulates meet,
+/// and far enough below the f64 range that the state stays finite. The state is also
+/// checked at every tick ([`crate::Simulation::physics_invalid`]) for what a bound cannot
+/// foresee.
+pub const MAX_FORCE: f64 = 1e6;
+
+/// The largest torque a scenario may apply (an open-loop ankle torque, a motor's
+/// `current_limit × torque_constant × gear_ratio`), N m: [`MAX_FORCE`] at a lever of 1 m,
+/// for the same reason.
+pub const MAX_TORQUE: f64 = 1e6;
+
 impl SimConfig {
     /// Checks every number that does not need the model. [`crate::Simulation::new`] calls it.
     pub fn validate(&self) -> Result<(), crate::SimError> {
@@ -166,6 +184,17 @@ impl SimConfig {
             positive(&format!("{name}.motor.gear_ratio"), m.gear_ratio)?;
             if let Some(limit) = m.current_limit {
                 positive(&format!("{name}.motor.current_limit"), limit)?;
+                let torque = limit * m.torque_constant * m.gear_ratio;
+                if torque > MAX_TORQUE {
+                    return Err(crate::SimError::config(
+                        format!("{name}.motor.current_limit"),
+                        format!(
+                            "lets the motor apply {torque:e} N m (current_limit × \
+                             torque_constant × gear_ratio), over the bound of {MAX_TORQUE:e} N m \
+                             on a torque a scenario may apply"
+                        ),
+                    ));
+                }
             }
             non_negative(
                 &format!("{name}.motor.current_time_constant"),
@@ -229,7 +258,20 @@ impl SimConfig {
                     ));
                 }
             }
-            AnkleControl::Torque { torque } => torque.check("ankle_control.torque")?,
+            AnkleControl::Torque { torque } => {
+                torque.check("ankle_control.torque")?;
+                for (value, key) in torque.extremes() {
+                    if value.abs() > MAX_TORQUE {
+                        return Err(crate::SimError::config(
+                            format!("ankle_control.torque.{key}"),
+                            format!(
+                                "makes a torque of {value:e} N m, over the bound of \
+                                 {MAX_TORQUE:e} N m on a torque a scenario may apply"
+                            ),
+                        ));
+                    }
+                }
+            }
             AnkleControl::Momentum | AnkleControl::Off => {}
         }
         self.k_ref.check("k_ref")?;
@@ -240,6 +282,21 @@ impl SimConfig {
                 return Err(crate::SimError::config(
                     format!("disturbances[{i}]"),
                     "needs finite forces and an end not before its start",
+                ));
+            }
+            let magnitude = force.iter().map(|f| f * f).sum::<f64>().sqrt();
+            if magnitude > MAX_FORCE {
+                let (key, what) = match d {
+                    Disturbance::Impulse { .. } => ("impulse", "impulse / dt"),
+                    _ => ("force", "|force|"),
+                };
+                return Err(crate::SimError::config(
+                    format!("disturbances[{i}].{key}"),
+                    format!(
+                        "is too large: {what} = {magnitude:e} N, over the bound of {MAX_FORCE:e} \
+                         N on a force a scenario may apply (a larger one drives the physics to \
+                         NaN or to numbers that mean nothing)"
+                    ),
                 ));
             }
         }

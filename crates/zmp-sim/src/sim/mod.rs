@@ -20,6 +20,7 @@
 mod control;
 mod fall;
 mod length;
+mod physics_check;
 mod truth;
 
 pub use length::DEFAULT_MAX_STEPS;
@@ -78,6 +79,8 @@ pub struct Simulation {
     unloaded_time: [f64; 4],
     fall_time: Option<f64>,
     finished: bool,
+    /// Why the physics stopped being valid, once it has (see [`Simulation::physics_invalid`]).
+    invalid: Option<SimError>,
     events: Vec<Event>,
     /// Per joint: its saturation edge and source name (`<joint>_motor`).
     motor_edges: Vec<(Edge, String)>,
@@ -136,6 +139,19 @@ impl Simulation {
             let per_amp = m.torque_constant * m.gear_ratio;
             let limit = match m.current_limit {
                 Some(limit) => limit,
+                // A torque limit from the model is bounded as one from the scenario is.
+                None if spec.effort > crate::config::MAX_TORQUE => {
+                    return Err(SimError::config(
+                        format!("joints.{}.motor.current_limit", spec.name),
+                        format!(
+                            "is needed: joint `{}`'s <limit effort> of {:e} N m is over the \
+                             bound of {:e} N m on a torque a scenario may apply",
+                            spec.name,
+                            spec.effort,
+                            crate::config::MAX_TORQUE
+                        ),
+                    ));
+                }
                 None if spec.effort > 0.0 => spec.effort / per_amp,
                 None => {
                     return Err(SimError::config(
@@ -256,6 +272,7 @@ impl Simulation {
             unloaded_time: [0.0; 4],
             fall_time: None,
             finished: false,
+            invalid: None,
             events: Vec::new(),
             motor_edges,
             law_edge: Edge::default(),
@@ -316,6 +333,15 @@ impl Simulation {
     /// Time of the first fall, if any, s.
     pub fn fall_time(&self) -> Option<f64> {
         self.fall_time
+    }
+
+    /// Why the run stopped with a state that is not finite ([`SimError::PhysicsInvalid`]),
+    /// if it did: from the tick a body's position, orientation or velocity is NaN or
+    /// infinite, nothing the simulation computes means anything, so the run is finished
+    /// there ([`Simulation::is_finished`]) with a `physics_invalid` event, and a front end
+    /// reports it as a simulation error instead of a summary of NaNs.
+    pub fn physics_invalid(&self) -> Option<&SimError> {
+        self.invalid.as_ref()
     }
 
     /// The most recent sample (the initial state before the first step).
@@ -396,6 +422,7 @@ impl Simulation {
         }
         self.world.pw.step();
         self.tick += 1;
+        self.check_physics();
 
         sample.time = self.time();
         for (joint, tau) in sample.joints.iter_mut().zip(applied) {

@@ -60,6 +60,21 @@ pub fn spawn(args: &[&str], dir: &Path) -> Child {
         .unwrap()
 }
 
+/// The temporary and lock files in `dir` (`*.partial*`, `*.lock`): a finished write leaves
+/// none.
+pub fn leftovers(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".partial") || n.ends_with(".lock"))
+        .collect()
+}
+
+/// The temporary file of the `zmp` process `child` for `target` in `dir`.
+pub fn temp_of(dir: &Path, target: &str, child: &Child) -> PathBuf {
+    dir.join(format!("{target}.{}.partial", child.id()))
+}
+
 /// Waits until `path` holds at least `bytes` bytes (a running log growing chunk by chunk).
 pub fn wait_for_size(path: &Path, bytes: u64) {
     let start = Instant::now();
