@@ -29,6 +29,11 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         .unwrap_or_else(|| assets::DEFAULT_SCENARIO.to_owned());
     let loaded = zmp_scenario::load(&name)?;
     let figures = loaded.figures()?;
+    // Every configuration problem is refused before an output is touched (as `zmp validate`
+    // refuses it): the runner builds the simulation again, which costs milliseconds.
+    let model = loaded.model()?;
+    loaded.simulation(&model, args.max_steps)?;
+    loaded.check_encoding(&model, args.encoding)?;
     let stem = loaded.scenario.scenario.name.clone();
     // The scenario's name is the user's text: made a safe file name before it is a path.
     let file_stem = output::safe_file_name(&stem, "scenario");

@@ -70,7 +70,7 @@ fn cases() -> Vec<Case> {
             files: vec![("s.toml", not_utf8)],
             args: &["run", "s.toml", "--no-plots", "-o", "x.mcap"],
             validate: true,
-            says: &["s.toml:2:9: `scenario.name`: not UTF-8: byte 19 (0xff)"],
+            says: &["s.toml:2:9: not UTF-8: byte 19 (0xff) is not valid UTF-8"],
         },
         Case {
             name: "a directory as the scenario",
@@ -110,7 +110,8 @@ fn cases() -> Vec<Case> {
             name: "a sweep's CSV and map at one path",
             files: vec![("s.toml", leg(600.0, "").into())],
             args: &[
-                "sweep", "s.toml", "--set", "sim.seed=1,2", "-o", "out.svg", "--plot", "out.svg",
+                "sweep", "s.toml", "--set", "sim.controller.gain=5,10", "--set", "sim.seed=1,2",
+                "-o", "out.svg", "--plot", "out.svg",
             ],
             validate: false,
             says: &["out.svg: is also the CSV of this command (out.svg)"],

@@ -88,12 +88,16 @@ fn a_writer_killed_at_any_stage_loses_nothing() {
     for w in &WRITERS {
         let o = zmp(w.first, d);
         assert_eq!(o.status.code(), Some(0), "{:?}: {}", w.first, stderr(&o));
+        let earlier: Vec<Vec<u8>> = w
+            .targets
+            .iter()
+            .map(|(t, _)| std::fs::read(d.join(t)).unwrap())
+            .collect();
         for stage in STAGES {
-            let earlier: Vec<Vec<u8>> = w
-                .targets
-                .iter()
-                .map(|(t, _)| std::fs::read(d.join(t)).unwrap())
-                .collect();
+            // The earlier outputs back in place (the run after the last kill replaced them).
+            for ((t, _), bytes) in w.targets.iter().zip(&earlier) {
+                std::fs::write(d.join(t), bytes).unwrap();
+            }
             let o = killed_at(w.again, d, stage);
             assert_eq!(
                 o.status.signal(),

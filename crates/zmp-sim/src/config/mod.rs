@@ -284,7 +284,8 @@ impl SimConfig {
                     "needs finite forces and an end not before its start",
                 ));
             }
-            let magnitude = force.iter().map(|f| f * f).sum::<f64>().sqrt();
+            // hypot: no overflow to inf on the way to a magnitude near f64::MAX.
+            let magnitude = force.iter().fold(0.0_f64, |m, f| m.hypot(*f));
             if magnitude > MAX_FORCE {
                 let (key, what) = match d {
                     Disturbance::Impulse { .. } => ("impulse", "impulse / dt"),

@@ -57,19 +57,23 @@ mod tests {
             sim.step();
         }
         assert!(sim.physics_invalid().is_none() && !sim.is_finished());
-        // A force no configuration can ask for (validation refuses it): NaN on the knee's
-        // link from now on.
+        // The tap of 1e308 N that once turned the physics to NaN and the run still exited 0,
+        // pushed past the validation that now refuses it, on the knee's link.
         let now = sim.time();
         sim.disturbances.push(ActiveDisturbance {
             point: "test".into(),
             body: 2,
             offset: Vector::ZERO,
             start: now,
-            end: f64::INFINITY,
-            force: Vector::new(f64::NAN, 0.0, 0.0),
+            end: now + 0.02,
+            force: Vector::new(1e308, 0.0, 0.0),
             active: false,
         });
-        sim.step();
+        let ticks = sim.ticks();
+        while !sim.is_finished() {
+            sim.step();
+        }
+        assert!(sim.time() < now + 0.01, "stopped within ten ticks of the tap, not at {ticks} ticks");
         assert!(sim.is_finished(), "the run ends at the invalid tick");
         let Some(SimError::PhysicsInvalid { time, what }) = sim.physics_invalid() else {
             panic!("{:?}", sim.physics_invalid());
