@@ -115,7 +115,11 @@ fn read_text(path: &Path) -> Result<String> {
     #[cfg(not(unix))]
     let device = false;
     if m.is_dir() || device {
-        let what = if m.is_dir() { "a directory" } else { "a device" };
+        let what = if m.is_dir() {
+            "a directory"
+        } else {
+            "a device"
+        };
         return Err(Error::config(
             origin,
             format!("is {what}, not a scenario file (a TOML file, or a built-in name: `zmp list`)"),
@@ -238,7 +242,10 @@ impl Loaded {
             out.push(("scenario file", file.clone()));
         }
         let model = &self.scenario.sim.model;
-        if !model.to_string_lossy().starts_with(zmp_sim::builtin::PREFIX) {
+        if !model
+            .to_string_lossy()
+            .starts_with(zmp_sim::builtin::PREFIX)
+        {
             let path = self
                 .base_dir
                 .as_deref()

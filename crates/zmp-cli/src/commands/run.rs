@@ -46,10 +46,16 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     });
     let mut inputs = loaded.input_files();
     let log_other = [("log", mcap.clone())];
-    let dir_other: Vec<_> = plot_dir.iter().map(|d| ("plot directory", d.clone())).collect();
+    let dir_other: Vec<_> = plot_dir
+        .iter()
+        .map(|d| ("plot directory", d.clone()))
+        .collect();
     // Both refused before anything runs; the log is locked until it is renamed.
     if let Some(dir) = &plot_dir {
-        output::check_dir(dir, &Rules::cli(&inputs, args.force).with_others(&log_other))?;
+        output::check_dir(
+            dir,
+            &Rules::cli(&inputs, args.force).with_others(&log_other),
+        )?;
     }
     let pending = output::Pending::begin(
         &mcap,

@@ -46,7 +46,11 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let points = sweep::plan(&base, &grid, args.max_steps)?;
     let inputs = base.input_files();
     let csv_other: Vec<_> = args.output.iter().map(|p| ("CSV", p.clone())).collect();
-    let map_other: Vec<_> = args.plot.iter().map(|p| ("--plot map", p.clone())).collect();
+    let map_other: Vec<_> = args
+        .plot
+        .iter()
+        .map(|p| ("--plot map", p.clone()))
+        .collect();
     let rules = Rules::cli(&inputs, args.force);
     // Both refused before anything runs, and locked until they are renamed.
     let map_kind = args.plot.as_deref().map(map_kind).transpose()?;

@@ -110,8 +110,16 @@ fn cases() -> Vec<Case> {
             name: "a sweep's CSV and map at one path",
             files: vec![("s.toml", leg(600.0, "").into())],
             args: &[
-                "sweep", "s.toml", "--set", "sim.controller.gain=5,10", "--set", "sim.seed=1,2",
-                "-o", "out.svg", "--plot", "out.svg",
+                "sweep",
+                "s.toml",
+                "--set",
+                "sim.controller.gain=5,10",
+                "--set",
+                "sim.seed=1,2",
+                "-o",
+                "out.svg",
+                "--plot",
+                "out.svg",
             ],
             validate: false,
             says: &["out.svg: is also the CSV of this command (out.svg)"],
@@ -154,7 +162,12 @@ fn each_configuration_problem_is_refused_at_its_place_with_exit_2() {
         for s in case.says {
             assert!(e.contains(s), "{}: `{s}` not in: {e}", case.name);
         }
-        assert_eq!(listing(dir.path()), before, "{}: nothing written", case.name);
+        assert_eq!(
+            listing(dir.path()),
+            before,
+            "{}: nothing written",
+            case.name
+        );
         if case.validate {
             let o = zmp(&["validate", "s.toml"], dir.path());
             let e = stderr(&o);

@@ -18,10 +18,13 @@ fn files_of(figures: &[Figure]) -> BTreeSet<String> {
         .collect()
 }
 
-/// The file names in `dir`, each checked to be a non-trivial file.
+/// The file names in `dir`, each checked to be a non-trivial file (but the marker of a
+/// directory zmp made, which must be there).
 fn files_in(dir: &Path) -> BTreeSet<String> {
+    assert!(dir.join(zmp_scenario::output::MARKER).is_file());
     std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter(|e| e.as_ref().is_ok_and(|e| e.file_name() != zmp_scenario::output::MARKER))
         .map(|e| {
             let e = e.unwrap();
             let len = e.metadata().unwrap().len();

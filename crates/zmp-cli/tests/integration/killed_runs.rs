@@ -159,7 +159,10 @@ fn an_interrupted_run_never_replaces_an_earlier_log() {
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     let e = stderr(&out);
     assert!(
-        e.contains(&format!("{} holds the run up to the stop", kept.file_name().unwrap().to_str().unwrap())),
+        e.contains(&format!(
+            "{} holds the run up to the stop",
+            kept.file_name().unwrap().to_str().unwrap()
+        )),
         "{e}"
     );
     assert!(e.contains("is not replaced by an interrupted run"), "{e}");

@@ -43,17 +43,43 @@ struct Writer {
 const WRITERS: [Writer; 4] = [
     Writer {
         first: &["run", "s.toml", "-o", "x.mcap", "--no-plots"],
-        again: &["run", "s.toml", "-o", "x.mcap", "--no-plots", "--force", "--seed", "9"],
+        again: &[
+            "run",
+            "s.toml",
+            "-o",
+            "x.mcap",
+            "--no-plots",
+            "--force",
+            "--seed",
+            "9",
+        ],
         targets: &[("x.mcap", FileKind::Mcap)],
     },
     Writer {
         first: &[
-            "sweep", "s.toml", "--set", "sim.controller.gain=5,10", "--set", "sim.seed=1,2", "-o",
-            "rows.csv", "--plot", "map.svg",
+            "sweep",
+            "s.toml",
+            "--set",
+            "sim.controller.gain=5,10",
+            "--set",
+            "sim.seed=1,2",
+            "-o",
+            "rows.csv",
+            "--plot",
+            "map.svg",
         ],
         again: &[
-            "sweep", "s.toml", "--set", "sim.controller.gain=6,11", "--set", "sim.seed=1,2", "-o",
-            "rows.csv", "--plot", "map.svg", "--force",
+            "sweep",
+            "s.toml",
+            "--set",
+            "sim.controller.gain=6,11",
+            "--set",
+            "sim.seed=1,2",
+            "-o",
+            "rows.csv",
+            "--plot",
+            "map.svg",
+            "--force",
         ],
         targets: &[("rows.csv", FileKind::Csv), ("map.svg", FileKind::Svg)],
     },
@@ -82,7 +108,10 @@ fn a_writer_killed_at_any_stage_loses_nothing() {
     let d = dir.path();
     scenario(d, "s.toml", "s", 0.1);
     for (log, seed) in [("a.mcap", "1"), ("b.mcap", "2")] {
-        let o = zmp(&["run", "s.toml", "-o", log, "--no-plots", "--seed", seed], d);
+        let o = zmp(
+            &["run", "s.toml", "-o", log, "--no-plots", "--seed", seed],
+            d,
+        );
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     }
     for w in &WRITERS {
@@ -119,14 +148,26 @@ fn a_writer_killed_at_any_stage_loses_nothing() {
                 // renames them one by one: after the first, each later one is the earlier
                 // or the new file, whole either way (checked just above).
                 if stage != "renamed" {
-                    assert!(now == *before, "{t} after a kill at {stage}: not the earlier file");
+                    assert!(
+                        now == *before,
+                        "{t} after a kill at {stage}: not the earlier file"
+                    );
                 } else if i == 0 {
-                    assert!(now != *before, "{t} after a kill at {stage}: not the new file");
+                    assert!(
+                        now != *before,
+                        "{t} after a kill at {stage}: not the new file"
+                    );
                 }
             }
             let left = names(d);
             let o = zmp(w.again, d);
-            assert_eq!(o.status.code(), Some(0), "{:?} after {stage}: {}", w.again, stderr(&o));
+            assert_eq!(
+                o.status.code(),
+                Some(0),
+                "{:?} after {stage}: {}",
+                w.again,
+                stderr(&o)
+            );
             // The killed writer's temporary files stay; the new writer left none of its own.
             let after = names(d);
             for name in &left {
@@ -151,13 +192,29 @@ fn a_second_writer_of_the_same_log_is_refused_not_spliced() {
     let d = dir.path();
     scenario(d, "long.toml", "long", 600.0);
     let first = spawn(
-        &["run", "long.toml", "-o", "same.mcap", "--no-plots", "--force"],
+        &[
+            "run",
+            "long.toml",
+            "-o",
+            "same.mcap",
+            "--no-plots",
+            "--force",
+        ],
         d,
     );
     let temp = d.join(format!("same.mcap.{}.partial", first.id()));
     wait_for_size(&temp, 100_000);
     let o = zmp(
-        &["run", "long.toml", "-o", "same.mcap", "--no-plots", "--force", "--seed", "3"],
+        &[
+            "run",
+            "long.toml",
+            "-o",
+            "same.mcap",
+            "--no-plots",
+            "--force",
+            "--seed",
+            "3",
+        ],
         d,
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
@@ -176,7 +233,11 @@ fn a_second_writer_of_the_same_log_is_refused_not_spliced() {
     let summary = mcap::Summary::read(&bytes).unwrap().expect("finished");
     let meta = &summary.metadata_indexes;
     assert_eq!(meta.len(), 1, "one run's metadata, not two");
-    assert_eq!(names(d), ["long.toml", "same.mcap"], "no lock or temporary file left");
+    assert_eq!(
+        names(d),
+        ["long.toml", "same.mcap"],
+        "no lock or temporary file left"
+    );
 }
 
 /// `--plots DIR --force` never deletes `DIR.partial/` (another process's, or a killed one's).
@@ -194,7 +255,10 @@ fn force_never_deletes_an_existing_partial_directory() {
         );
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     }
-    assert_eq!(std::fs::read(d.join("P.partial/kept.svg")).unwrap(), b"<svg>");
+    assert_eq!(
+        std::fs::read(d.join("P.partial/kept.svg")).unwrap(),
+        b"<svg>"
+    );
     assert!(d.join("P/fig10_momentum.svg").is_file());
 }
 
@@ -236,7 +300,10 @@ fn an_interrupted_run_keeps_its_log_beside_the_earlier_one() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let earlier = std::fs::read(d.join("x.mcap")).unwrap();
     scenario(d, "long.toml", "long", 600.0);
-    let child = spawn(&["run", "long.toml", "-o", "x.mcap", "--no-plots", "--force"], d);
+    let child = spawn(
+        &["run", "long.toml", "-o", "x.mcap", "--no-plots", "--force"],
+        d,
+    );
     let temp = format!("x.mcap.{}.partial", child.id());
     wait_for_size(&d.join(&temp), 100_000);
     signal(&child, "INT");

@@ -138,14 +138,21 @@ fn an_existing_log_or_plot_directory_is_replaced_only_with_force() {
         "{}",
         stderr(&o)
     );
-    assert_eq!(std::fs::read_dir(dir.path().join("mine")).unwrap().count(), 1);
+    assert_eq!(
+        std::fs::read_dir(dir.path().join("mine")).unwrap().count(),
+        1
+    );
     // A plot directory zmp made: refused, then --force replaces the plots and keeps the rest.
     let o = zmp(&["plot", "x.mcap", "-o", "p"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     std::fs::write(dir.path().join("p/notes.txt"), "mine").unwrap();
     let o = zmp(&["plot", "x.mcap", "-o", "p"], dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("p: already holds plots"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("p: already holds plots"),
+        "{}",
+        stderr(&o)
+    );
     let o = zmp(&["plot", "x.mcap", "-o", "p", "--force"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(
@@ -191,7 +198,10 @@ fn a_device_is_refused_as_a_log_and_nothing_is_left_beside_it() {
 fn a_failed_write_names_the_file_and_the_os_error_and_keeps_the_earlier_log() {
     let dir = tempfile::tempdir().unwrap();
     scenario(dir.path(), "short.toml", "s", 0.05);
-    let o = zmp(&["run", "short.toml", "-o", "x.mcap", "--no-plots"], dir.path());
+    let o = zmp(
+        &["run", "short.toml", "-o", "x.mcap", "--no-plots"],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let earlier = std::fs::read(dir.path().join("x.mcap")).unwrap();
     scenario(dir.path(), "s.toml", "s", 60.0);

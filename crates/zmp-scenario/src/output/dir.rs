@@ -11,9 +11,7 @@ use std::path::{Path, PathBuf};
 
 use super::lock::Lock;
 use super::pending::{make_temp, stage, sync_dir_of};
-use super::{
-    FileKind, Rules, check_file, check_inputs_and_others, check_parents, kind_of, refuse,
-};
+use super::{FileKind, Rules, check_file, check_inputs_and_others, check_parents, kind_of, refuse};
 use crate::error::{Error, Result};
 
 /// The file that marks a directory zmp made for plots.
@@ -91,7 +89,12 @@ pub fn write_dir<E: From<Error>>(
 }
 
 /// Moves every file of `temp` into `dir` (see [`write_dir`]); returns `files` in `dir`.
-fn move_into(dir: &Path, temp: &Path, rules: &Rules<'_>, files: &[PathBuf]) -> Result<Vec<PathBuf>> {
+fn move_into(
+    dir: &Path,
+    temp: &Path,
+    rules: &Rules<'_>,
+    files: &[PathBuf],
+) -> Result<Vec<PathBuf>> {
     let mut names = Vec::new();
     for entry in std::fs::read_dir(temp).map_err(|e| Error::io(temp, e))? {
         names.push(entry.map_err(|e| Error::io(temp, e))?.file_name());
@@ -100,7 +103,10 @@ fn move_into(dir: &Path, temp: &Path, rules: &Rules<'_>, files: &[PathBuf]) -> R
     for name in &names {
         let target = dir.join(name);
         let Some(kind) = FileKind::of_image(&target) else {
-            return Err(refuse(&target, "is not a figure (.svg or .png): not written"));
+            return Err(refuse(
+                &target,
+                "is not a figure (.svg or .png): not written",
+            ));
         };
         check_file(&target, kind, rules)?;
     }
@@ -159,12 +165,18 @@ mod tests {
         assert!(e.to_string().contains("already holds plots"), "{e}");
         std::fs::write(plots.join("notes.txt"), "kept").unwrap();
         write_dir(&plots, &force, fill).unwrap();
-        assert_eq!(std::fs::read_to_string(plots.join("notes.txt")).unwrap(), "kept");
+        assert_eq!(
+            std::fs::read_to_string(plots.join("notes.txt")).unwrap(),
+            "kept"
+        );
         // A figure the user replaced by something else is not a finished figure: kept.
         std::fs::write(plots.join("fig.svg"), "my own notes").unwrap();
         let e = write_dir(&plots, &force, fill).unwrap_err().to_string();
         assert!(e.contains("is not a finished SVG figure"), "{e}");
-        assert_eq!(std::fs::read_to_string(plots.join("fig.svg")).unwrap(), "my own notes");
+        assert_eq!(
+            std::fs::read_to_string(plots.join("fig.svg")).unwrap(),
+            "my own notes"
+        );
     }
 
     #[test]
@@ -175,7 +187,10 @@ mod tests {
         std::fs::create_dir(&theirs).unwrap();
         std::fs::write(theirs.join("half.svg"), "<svg>").unwrap();
         write_dir(&plots, &Rules::cli(&[], true), fill).unwrap();
-        assert_eq!(std::fs::read_to_string(theirs.join("half.svg")).unwrap(), "<svg>");
+        assert_eq!(
+            std::fs::read_to_string(theirs.join("half.svg")).unwrap(),
+            "<svg>"
+        );
         let left: Vec<_> = std::fs::read_dir(root.path())
             .unwrap()
             .map(|e| e.unwrap().file_name())

@@ -108,13 +108,20 @@ mod tests {
             (FileKind::Mcap, b"\x89MCAP0\r\n...records...\x89MCAP0\r\n"),
             (FileKind::Csv, b"index,seed,gain\n0,1,5\n"),
             (FileKind::Svg, b"<svg width=\"1\">\n</svg>\n"),
-            (FileKind::Png, b"\x89PNG\r\n\x1a\n...\0\0\0\0IEND\xae\x42\x60\x82"),
+            (
+                FileKind::Png,
+                b"\x89PNG\r\n\x1a\n...\0\0\0\0IEND\xae\x42\x60\x82",
+            ),
         ];
         for (i, (kind, bytes)) in cases.iter().enumerate() {
             let path = dir.path().join(format!("f{i}"));
             std::fs::write(&path, bytes).unwrap();
             for (other, _) in &cases {
-                assert_eq!(other.is_finished(&path).unwrap(), kind == other, "{kind:?} {other:?}");
+                assert_eq!(
+                    other.is_finished(&path).unwrap(),
+                    kind == other,
+                    "{kind:?} {other:?}"
+                );
             }
             // Cut short: not finished.
             std::fs::write(&path, &bytes[..bytes.len() - 2]).unwrap();

@@ -141,7 +141,10 @@ mod tests {
         );
         assert!(e.contains("refusing to write it at the same time"), "{e}");
         drop(first);
-        assert!(!lock_path(&target).exists(), "the lock file goes with the lock");
+        assert!(
+            !lock_path(&target).exists(),
+            "the lock file goes with the lock"
+        );
         let again = Lock::acquire(&target).unwrap();
         drop(again);
     }

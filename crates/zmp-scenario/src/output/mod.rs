@@ -330,7 +330,10 @@ mod tests {
         let inputs = [("scenario file", input.clone())];
         let rules = Rules::cli(&inputs, true);
         let e = check_file(&link, FileKind::Mcap, &rules).unwrap_err();
-        assert!(e.to_string().contains("is the scenario file of this run"), "{e}");
+        assert!(
+            e.to_string().contains("is the scenario file of this run"),
+            "{e}"
+        );
         let keep = Rules::cli(&inputs, false);
         assert!(check_file(&dir.path().join("other"), FileKind::Mcap, &keep).is_ok());
         std::fs::write(dir.path().join("old.mcap"), "old").unwrap();
@@ -339,7 +342,10 @@ mod tests {
         let e = check_file(&dir.path().join("old.mcap"), FileKind::Mcap, &rules).unwrap_err();
         assert!(e.to_string().contains("is not a finished MCAP log"), "{e}");
         let e = check_file(dir.path(), FileKind::Mcap, &rules).unwrap_err();
-        assert!(e.to_string().contains("is a directory, not a regular file"), "{e}");
+        assert!(
+            e.to_string().contains("is a directory, not a regular file"),
+            "{e}"
+        );
         let e = check_file(&input.join("x.mcap"), FileKind::Mcap, &rules).unwrap_err();
         assert!(e.to_string().contains("is a file, not a directory"), "{e}");
     }
@@ -355,6 +361,9 @@ mod tests {
         let plots = [("log", dir.path().join("p/x.mcap"))];
         let rules = Rules::cli(&[], true).with_others(&plots);
         let e = check_dir(&dir.path().join("p"), &rules).unwrap_err();
-        assert!(e.to_string().contains("holds the log of this command"), "{e}");
+        assert!(
+            e.to_string().contains("holds the log of this command"),
+            "{e}"
+        );
     }
 }

@@ -242,7 +242,10 @@ mod tests {
                 .map_err(|e| Error::io("x", e))
         });
         assert_eq!(r.unwrap(), target);
-        assert_eq!(std::fs::read_to_string(&target).unwrap(), "index,seed\nnew\n");
+        assert_eq!(
+            std::fs::read_to_string(&target).unwrap(),
+            "index,seed\nnew\n"
+        );
     }
 
     #[test]
@@ -266,7 +269,10 @@ mod tests {
         std::fs::write(p.temp(), "index,seed\nhalf\n").unwrap();
         let f = p.finish(true).unwrap();
         assert!(f.kept_beside);
-        assert_eq!(std::fs::read_to_string(&f.path).unwrap(), "index,seed\nhalf\n");
+        assert_eq!(
+            std::fs::read_to_string(&f.path).unwrap(),
+            "index,seed\nhalf\n"
+        );
         assert_eq!(
             std::fs::read_to_string(&target).unwrap(),
             "index,seed\nearlier\n"

@@ -127,7 +127,10 @@ fn concurrent_writers_of_one_target_never_splice() {
     assert_eq!(won.len(), 1, "{results:?}");
     for e in results.iter().filter_map(|r| r.as_ref().err()) {
         assert!(
-            e.contains(&format!("another writer (process {}) is writing it now", std::process::id())),
+            e.contains(&format!(
+                "another writer (process {}) is writing it now",
+                std::process::id()
+            )),
             "{e}"
         );
     }

@@ -73,16 +73,25 @@ mod tests {
         while !sim.is_finished() {
             sim.step();
         }
-        assert!(sim.time() < now + 0.01, "stopped within ten ticks of the tap, not at {ticks} ticks");
+        assert!(
+            sim.time() < now + 0.01,
+            "stopped within ten ticks of the tap, not at {ticks} ticks"
+        );
         assert!(sim.is_finished(), "the run ends at the invalid tick");
         let Some(SimError::PhysicsInvalid { time, what }) = sim.physics_invalid() else {
             panic!("{:?}", sim.physics_invalid());
         };
         assert_eq!(*time, sim.time());
         assert!(*time > now);
-        assert!(what.starts_with("the ") && what.contains(" of the "), "{what}");
+        assert!(
+            what.starts_with("the ") && what.contains(" of the "),
+            "{what}"
+        );
         let last = sim.events().last().unwrap();
-        assert!(matches!(last.kind, EventKind::PhysicsInvalid { .. }), "{last:?}");
+        assert!(
+            matches!(last.kind, EventKind::PhysicsInvalid { .. }),
+            "{last:?}"
+        );
         assert_eq!(
             sim.events()
                 .iter()
