@@ -284,7 +284,12 @@ fn fault_entries_are_checked() {
     config.faults = parse("[[faults]]\nkind = \"encoder_stale\"\njoint = \"hip\"\nstart = 1.0")
         .unwrap()
         .faults;
-    assert!(matches!(error_of(config), SimError::MissingJoint { name, .. } if name == "hip"));
+    // Located at the fault's own key, not at `joints.hip`.
+    assert!(matches!(
+        error_of(config),
+        SimError::Config { field, reason }
+            if field == "faults[0].joint" && reason.contains("joint `hip` not found in the model")
+    ));
 }
 
 /// The injected faults change exactly the readings they name, over their window: a dead
