@@ -24,7 +24,10 @@ fn files_in(dir: &Path) -> BTreeSet<String> {
     assert!(dir.join(zmp_scenario::output::MARKER).is_file());
     std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .filter(|e| e.as_ref().is_ok_and(|e| e.file_name() != zmp_scenario::output::MARKER))
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.file_name() != zmp_scenario::output::MARKER)
+        })
         .map(|e| {
             let e = e.unwrap();
             let len = e.metadata().unwrap().len();

@@ -126,9 +126,8 @@ pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
 /// longest existing ancestor canonicalized (symlinks resolved), so that `out/x.mcap`,
 /// `./out/../out/x.mcap` and the same path through a symlinked directory compare equal.
 pub(crate) fn place(path: &Path) -> PathBuf {
-    let absolute = std::env::current_dir()
-        .map(|cwd| cwd.join(path))
-        .unwrap_or_else(|_| path.to_path_buf());
+    let absolute =
+        std::env::current_dir().map_or_else(|_| path.to_path_buf(), |cwd| cwd.join(path));
     let mut lexical = PathBuf::new();
     for c in absolute.components() {
         match c {
