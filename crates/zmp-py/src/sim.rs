@@ -187,11 +187,18 @@ pub fn run_scenario<'py>(
         let max_steps =
             max_steps.map_or(Ok(zmp_sim::DEFAULT_MAX_STEPS), |m| count(m, "max_steps", 1))?;
         let loaded = load(scenario)?;
-        let joint_names = loaded
-            .model()
-            .map_err(errors::scenario)?
-            .model
-            .joint_names();
+        let model = loaded.model().map_err(errors::scenario)?;
+        // Every configuration problem is refused before the log is touched, as `zmp run`
+        // refuses it (the runner builds the simulation again, in milliseconds).
+        loaded
+            .simulation(&model, max_steps)
+            .map_err(errors::scenario)?;
+        if mcap.is_some() {
+            loaded
+                .check_encoding(&model, encoding)
+                .map_err(errors::scenario)?;
+        }
+        let joint_names = model.model.joint_names();
         let all = zmp_sim::signals::columns(&joint_names);
         let selected = match columns {
             None => all,
