@@ -90,7 +90,8 @@ pub use biped_world::{BipedWorld, JointHold};
 pub use builtin::ResolvedModel;
 pub use config::{
     AnkleControl, Disturbance, EncoderConfig, FallConfig, FaultKind, FsrConfig, GroundConfig,
-    JointConfig, MotorConfig, SensorConfig, SensorFault, ServoConfig, SimConfig, Waveform, ZmpMode,
+    JointConfig, MAX_FORCE, MAX_TORQUE, MotorConfig, SensorConfig, SensorFault, ServoConfig,
+    SimConfig, Waveform, ZmpMode,
 };
 pub use error::SimError;
 pub use model::RobotModel;
