@@ -2,7 +2,7 @@
 //! plane, the two legs hanging from it, each foot on its four corner balls.
 //!
 //! **The planar constraint.** The whole robot is one multibody (reduced coordinates, like
-//! the leg's, [`crate::world`]). Its root is a fixed *anchor* body with no collider; the
+//! the leg's, `world`). Its root is a fixed *anchor* body with no collider; the
 //! pelvis hangs from it on a generic multibody joint whose locked axes are the linear y and
 //! the angular x and z (`JointAxesMask::LIN_Y | ANG_X | ANG_Z`). Its three free coordinates
 //! are the pelvis's x and z (along the world's axes: the joint frame on the anchor is a pure

@@ -70,7 +70,7 @@ impl FileKind {
     }
 
     /// Whether the file at `path` is a finished file of this kind, from its first and last
-    /// [`ENDS`] bytes.
+    /// `ENDS` bytes.
     pub fn is_finished(self, path: &Path) -> std::io::Result<bool> {
         let mut file = std::fs::File::open(path)?;
         let len = file.metadata()?.len();
