@@ -13,6 +13,7 @@ use zmp_core::{
 use crate::arrays::{Rows, Width, broadcast, chunked, output, rows};
 use crate::errors::{self, Kind};
 use crate::leg::Leg;
+use crate::pickle;
 use crate::shared::{Guard, Shared};
 
 fn tick<const N: usize>(
@@ -434,17 +435,22 @@ impl MomentumController {
     }
 
     /// Unpickling: the controller of `from_config` with its filter state restored (`state`:
-    /// zmp-core's `FilterState` as a dict, the joint estimate padded to 6 joints).
+    /// zmp-core's `FilterState` as a dict, the joint estimate padded to 6 joints), checked
+    /// against the pickle's `version` and `digest` (see `pickle.rs`).
     #[staticmethod]
     fn _from_state(
         py: Python<'_>,
         leg: Py<Leg>,
         config: &Bound<'_, PyDict>,
         state: &Bound<'_, PyAny>,
+        version: &Bound<'_, PyAny>,
+        digest: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         errors::guard(|| {
             let this = Self::build(leg, config)?;
-            let state = errors::from_python(state, Kind::Input, "filter state")?;
+            let state = errors::from_python_finite(state, Kind::Config, "filter state")?;
+            let expected = pickle::digest(&this.leg.get().dict(), &this.cfg, &state)?;
+            pickle::check(version, digest, expected)?;
             this.lock(py)?.set_filter_state(state);
             Ok(this)
         })
@@ -605,12 +611,15 @@ impl MomentumController {
             let this = slf.get();
             let ctor = py.get_type::<Self>().getattr("_from_state")?;
             let state = this.lock(py)?.filter_state();
+            let digest = pickle::digest(&this.leg.get().dict(), &this.cfg, &state)?;
             let args = PyTuple::new(
                 py,
                 [
                     this.leg.clone_ref(py).into_any().into_bound(py),
                     this.config(py)?.into_any(),
                     pythonize::pythonize(py, &state)?,
+                    pickle::VERSION.into_pyobject(py)?.into_any(),
+                    digest.into_pyobject(py)?.into_any(),
                 ],
             )?;
             Ok((ctor, args))

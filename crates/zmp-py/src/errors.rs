@@ -234,27 +234,4 @@ pub fn scenario(e: zmp_scenario::Error) -> PyErr {
     err(kind, e.to_string())
 }
 
-/// `obj` converted by serde (`pythonize`); an error is a `kind` exception that names the key
-/// path below `prefix` in backticks (`` `foot.com` ``, `` `links[1].mass` ``; `prefix` alone
-/// for the object itself, nothing when both are empty).
-pub fn from_python<T: serde::de::DeserializeOwned>(
-    obj: &Bound<'_, PyAny>,
-    kind: Kind,
-    prefix: &str,
-) -> PyResult<T> {
-    let mut de = pythonize::Depythonizer::from_object(obj);
-    serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let path = e.path().to_string();
-        let at = match path.as_str() {
-            "." => prefix.to_owned(),
-            p if prefix.is_empty() => p.to_owned(),
-            p if p.starts_with('[') => format!("{prefix}{p}"),
-            p => format!("{prefix}.{p}"),
-        };
-        if at.is_empty() {
-            err(kind, e.inner().to_string())
-        } else {
-            err(kind, format!("`{at}`: {}", e.inner()))
-        }
-    })
-}
+pub use crate::convert::{from_python, from_python_finite};

@@ -21,9 +21,11 @@
 
 mod arrays;
 mod controller;
+mod convert;
 mod errors;
 mod leg;
 mod model;
+mod pickle;
 mod rig;
 mod shared;
 mod signals;
@@ -74,6 +76,8 @@ fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::sim_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_points, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_run, m)?)?;
+    m.add_class::<sweep::SweepPoints>()?;
+    m.add("SWEEP_LIMITS", sweep::limits(py)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

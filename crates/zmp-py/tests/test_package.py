@@ -47,7 +47,8 @@ def test_stubs_match_the_module():
         runtime = {m for m in dir(obj) if not m.startswith("_")}
         if isinstance(obj, type) and issubclass(obj, BaseException):
             continue
-        assert members - {"__init__", "__new__"} == runtime, cls
+        # Dunder methods (`__len__`, `__iter__`) are protocol, not public members.
+        assert {m for m in members if not m.startswith("_")} == runtime, cls
 
 
 def test_everything_is_documented():

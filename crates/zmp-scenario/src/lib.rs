@@ -7,7 +7,8 @@
 //! [`figures`] are the plots a scenario declares (drawn by the front end).
 //! [`sweep`] builds the combinations of a parameter sweep and their rows. [`output`] writes
 //! files without losing anything (never over an input, atomically renamed when complete);
-//! [`recover()`] rewrites a log cut short as a finished one.
+//! [`recover()`] rewrites a log cut short as a finished one. [`tree`] converts a foreign
+//! (Python) object graph into a bounded value serde reads (depth limit, cycle check).
 //!
 //! The built-in scenarios and models ([`assets`]) are compiled in: an installed copy needs no
 //! file of the source tree. Every failure is one [`Error`] with a [`Kind`]; front ends map
@@ -25,6 +26,7 @@ pub mod runner;
 pub mod scenario;
 pub mod summary;
 pub mod sweep;
+pub mod tree;
 
 pub use error::{Error, Kind, Location, Result};
 pub use recover::{Recovered, recover};

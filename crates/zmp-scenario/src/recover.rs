@@ -2,9 +2,12 @@
 //! stopped) as a finished, indexed one, like the mcap CLI's `recover`: every schema, channel,
 //! attachment, metadata record and message of the whole chunks is copied, in file order, into
 //! a new file written with the log's own options ([`crate::log::write_options`]), which is
-//! then finished (summary, indexes, footer). A damaged chunk and everything after it are
-//! left out: its records are copied only once the whole chunk has been read and its CRC
-//! checked ([`crate::log::read::scan`]).
+//! then finished (summary, indexes, footer). Every whole chunk is kept, wherever it is: a
+//! damaged one is left out (a chunk's records are copied only once it has been read whole
+//! and its CRC checked) and counted, with the messages it held when the log says, and the
+//! chunks after it are found and kept whether the summary and its index are intact or not
+//! ([`crate::log::read::scan`]). A log of which no message can be kept is an error: no
+//! empty "recovered" file is written.
 
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -28,6 +31,8 @@ pub struct Recovered {
     pub attachments: u64,
     /// Metadata records copied.
     pub metadata: u64,
+    /// Messages left out because no channel record declares their channel (damage too).
+    pub orphans: u64,
 }
 
 /// Reads the log `input` up to its first damage and writes what it holds to `output` as a
@@ -56,7 +61,7 @@ fn copy(input: &Path, partial: &Path, file: std::fs::File) -> Result<Recovered> 
     // Input ids to output ids (the writer numbers its own).
     let mut schemas: BTreeMap<u16, u16> = BTreeMap::new();
     let mut channels: BTreeMap<u16, u16> = BTreeMap::new();
-    let (mut attachments, mut metadata) = (0, 0);
+    let (mut attachments, mut metadata, mut orphans) = (0, 0, 0);
     let scan = log::read::scan(input, |record| {
         match record {
             Record::Schema { header, data } => {
@@ -83,13 +88,16 @@ fn copy(input: &Path, partial: &Path, file: std::fs::File) -> Result<Recovered> 
                 channels.insert(c.id, id);
             }
             Record::Message { header, data } => {
-                // A message on a channel never declared is damage too: it is skipped.
-                if let Some(&channel_id) = channels.get(&header.channel_id) {
-                    let header = MessageHeader {
-                        channel_id,
-                        ..*header
-                    };
-                    w.write_to_known_channel(&header, data).map_err(err)?;
+                // A message on a channel never declared is damage too: it is left out, counted.
+                match channels.get(&header.channel_id) {
+                    Some(&channel_id) => {
+                        let header = MessageHeader {
+                            channel_id,
+                            ..*header
+                        };
+                        w.write_to_known_channel(&header, data).map_err(err)?;
+                    }
+                    None => orphans += 1,
                 }
             }
             Record::Attachment { header, data, .. } => {
@@ -111,11 +119,27 @@ fn copy(input: &Path, partial: &Path, file: std::fs::File) -> Result<Recovered> 
         }
         Ok(())
     })?;
+    if scan.messages == orphans {
+        let why = match (&scan.cut, scan.damaged.first()) {
+            (_, Some(d)) => format!(
+                "{} damaged part(s), the first {}",
+                scan.damaged.len(),
+                d.why
+            ),
+            (Some(cut), None) => format!("it ends {cut}"),
+            (None, None) => "it holds no message".to_owned(),
+        };
+        return Err(Error::Log {
+            path: input.to_path_buf(),
+            message: format!("nothing to recover: no message could be kept ({why})"),
+        });
+    }
     w.finish().map_err(err)?;
     Ok(Recovered {
         scan,
         channels: channels.len() as u64,
         attachments,
         metadata,
+        orphans,
     })
 }

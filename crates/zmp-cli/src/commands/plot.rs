@@ -28,6 +28,14 @@ pub fn plot(log: &Path, dir: &Path, force: bool) -> Result<(), Failure> {
             series.time.last().copied().unwrap_or_default()
         );
     }
+    if series.losses.any() {
+        eprintln!(
+            "zmp: warning: {}: {}; plotting the {} ticks kept (each figure's caption says so)",
+            log.display(),
+            series.losses.describe(),
+            series.time.len()
+        );
+    }
     // The scenario attached to the log, and the figures its metadata lists (a log from
     // before the list was recorded: the scenario's own list or defaults).
     let text = series.scenario_text.as_deref().ok_or_else(|| {

@@ -1,5 +1,5 @@
-//! `zmp sweep`: the points of `zmp_scenario::sweep::plan` (all validated before any runs)
-//! run on `-j N` threads, one CSV row each through the `csv` crate, flushed as it is
+//! `zmp sweep`: the points of `zmp_scenario::sweep::Plan` (validated before any runs, made
+//! one at a time as they run: memory does not grow with the grid) run on `-j N` threads, one CSV row each through the `csv` crate, flushed as it is
 //! written, in grid order (a finished row waits only for the earlier ones); a progress bar
 //! on a terminal; Ctrl-C, SIGTERM or SIGHUP stop the runs under way and keep every finished
 //! row (exit 1); `--plot` draws the robustness map of the finished rows.
@@ -12,7 +12,7 @@ use std::sync::{Arc, mpsc};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use zmp_scenario::output;
-use zmp_scenario::sweep::{self, Grid, Point, Row};
+use zmp_scenario::sweep::{self, Grid, Plan, Row};
 
 use super::observe::{Progress, stop_flag};
 use crate::cli::SweepArgs;
@@ -21,8 +21,10 @@ use crate::sweep_map;
 
 /// How a sweep's runs ended.
 struct Ended {
-    /// The finished rows, in grid order.
+    /// The finished rows, in grid order, kept only for the map (`--plot`).
     rows: Vec<Row>,
+    /// How many rows were written.
+    written: usize,
     /// Whether Ctrl-C (or SIGTERM, SIGHUP) stopped it.
     interrupted: bool,
     /// The first run that failed, if one did (the runs after it were not started).
@@ -43,7 +45,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .as_deref()
         .map(|p| sweep_map::Map::new(p, &grid, &header, &args.plot_figure))
         .transpose()?;
-    let points = sweep::plan(&base, &grid, args.max_steps)?;
+    let points = Plan::new(&base, &grid, args.max_steps)?;
     let inputs = super::inputs(&args.scenario, &base);
     for target in [&args.output, &args.plot].into_iter().flatten() {
         // Refused before anything runs.
@@ -68,7 +70,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     csv.write_record(&header).map_err(&write_err)?;
     csv.flush().map_err(|e| write_err(e.into()))?;
     let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::new(points.len() as u64)
+        ProgressBar::new(points.len())
     } else {
         ProgressBar::hidden()
     };
@@ -77,10 +79,17 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let stop = stop_flag();
-    let ended = run_points(&points, usize::from(args.jobs), &stop, &bar, |row| {
-        csv.write_record(row.texts()).map_err(&write_err)?;
-        csv.flush().map_err(|e| write_err(e.into()))
-    });
+    let ended = run_points(
+        &points,
+        usize::from(args.jobs),
+        map.is_some(),
+        &stop,
+        &bar,
+        |row| {
+            csv.write_record(row.texts()).map_err(&write_err)?;
+            csv.flush().map_err(|e| write_err(e.into()))
+        },
+    );
     bar.finish_and_clear();
     drop(csv);
     let ended = match ended {
@@ -103,7 +112,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         (_, p) => p.clone(),
     };
     // The map of the finished rows, if any finished.
-    if let (Some(map), Some(path), false) = (&map, &args.plot, ended.rows.is_empty()) {
+    if let (Some(map), Some(path), false) = (&map, &args.plot, ended.written == 0) {
         map.write(path, &ended.rows)?;
     }
     let total = points.len();
@@ -111,13 +120,13 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     if let Some(e) = ended.failed {
         return Err(Failure::Runtime(format!(
             "{e} ({} of {total} rows written to {place})",
-            ended.rows.len()
+            ended.written
         )));
     }
     if ended.interrupted {
         return Err(Failure::Runtime(format!(
             "interrupted: {} of {total} rows written to {place}{}",
-            ended.rows.len(),
+            ended.written,
             if kept_beside {
                 " (an interrupted sweep does not replace the earlier file)"
             } else {
@@ -128,13 +137,15 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Runs `points` on `jobs` threads, passing each finished row to `write` in grid order (a
+/// Runs the points of `plan` on `jobs` threads, each made when a thread takes it, passing
+/// each finished row to `write` in grid order (a
 /// row waits for the earlier ones only; once one is missing, interrupted or failed, the
 /// later finished rows follow in order at the end). Stops starting runs when `stop` is set
 /// or a run fails; an error of `write` stops every run.
 fn run_points(
-    points: &[Point],
+    points: &Plan,
     jobs: usize,
+    keep_rows: bool,
     stop: &Arc<AtomicBool>,
     bar: &ProgressBar,
     mut write: impl FnMut(&Row) -> Result<(), Failure>,
@@ -143,21 +154,26 @@ fn run_points(
     let failed = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<(usize, Result<Option<Row>, Failure>)>();
     std::thread::scope(|scope| {
-        for _ in 0..jobs.min(points.len()) {
+        for _ in 0..(jobs as u64).min(points.len()) {
             let tx = tx.clone();
             let (next, failed) = (&next, &failed);
             scope.spawn(move || {
                 while !stop.load(Ordering::Relaxed) && !failed.load(Ordering::Relaxed) {
                     let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(point) = points.get(i) else { break };
+                    let Some(point) = points.point(i as u64) else {
+                        break;
+                    };
                     let mut observer = Progress {
                         bar: ProgressBar::hidden(),
                         stop: Arc::clone(stop),
                         plot: None,
                     };
                     let result = point
-                        .run(&mut observer)
-                        .map(|o| (!o.interrupted).then(|| point.row(&o)))
+                        .and_then(|point| {
+                            point
+                                .run(&mut observer)
+                                .map(|o| (!o.interrupted).then(|| point.row(&o)))
+                        })
                         .map_err(Failure::from);
                     failed.fetch_or(result.is_err(), Ordering::Relaxed);
                     if tx.send((i, result)).is_err() {
@@ -169,6 +185,7 @@ fn run_points(
         drop(tx);
         let mut ended = Ended {
             rows: Vec::new(),
+            written: 0,
             interrupted: false,
             failed: None,
         };
@@ -195,7 +212,10 @@ fn run_points(
                             stop.store(true, Ordering::Relaxed);
                             return Err(e);
                         }
-                        ended.rows.push(row);
+                        ended.written += 1;
+                        if keep_rows {
+                            ended.rows.push(row);
+                        }
                         in_order += 1;
                     }
                     Some(None) => gap = true,
@@ -206,7 +226,10 @@ fn run_points(
         // After a gap: the later rows that finished, in order.
         for row in pending.into_values().flatten() {
             write(&row)?;
-            ended.rows.push(row);
+            ended.written += 1;
+            if keep_rows {
+                ended.rows.push(row);
+            }
         }
         ended.interrupted |= stop.load(Ordering::Relaxed);
         Ok(ended)

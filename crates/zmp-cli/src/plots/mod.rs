@@ -154,6 +154,10 @@ impl<'a> Ctx<'a> {
         if self.s.truncated.is_some() {
             c.push_str(" · log truncated");
         }
+        let lost = self.s.losses.caption();
+        if !lost.is_empty() {
+            c.push_str(&format!(" · log damaged: {lost}"));
+        }
         c
     }
 }

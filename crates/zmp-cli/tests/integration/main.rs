@@ -10,6 +10,7 @@ mod common;
 
 mod cli;
 mod completions_and_json;
+mod damaged_logs;
 mod figures;
 mod hostile_model;
 mod killed_runs;

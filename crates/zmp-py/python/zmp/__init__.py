@@ -38,6 +38,7 @@ from __future__ import annotations
 from . import types
 from ._zmp import (
     DETACH_THRESHOLD,
+    SWEEP_LIMITS,
     ConfigError,
     FileError,
     FixedFootRig,
@@ -62,6 +63,7 @@ from ._sweep import sweep
 
 __all__ = [
     "DETACH_THRESHOLD",
+    "SWEEP_LIMITS",
     "ConfigError",
     "FileError",
     "FixedFootRig",

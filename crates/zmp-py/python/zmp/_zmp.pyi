@@ -7,7 +7,21 @@ float64 array; a numpy array may be either (its shape decides at run time), so i
 ``float | NDArray[np.float64]`` (narrow with ``isinstance``, or use ``np.asarray``)."""
 
 import os
-from typing import Any, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final, overload
+from typing import (
+    Any,
+    Dict,
+    Iterable,
+    Iterator,
+    List,
+    Literal,
+    Mapping,
+    Optional,
+    Sequence,
+    Tuple,
+    Union,
+    final,
+    overload,
+)
 
 import numpy as np
 import numpy.typing as npt
@@ -42,6 +56,9 @@ DETACH_THRESHOLD: int
 #: ``(name, bit)`` of every controller status flag, from zmp-core (``zmp.Status`` spells
 #: them out).
 STATUS_FLAGS: List[Tuple[str, int]]
+#: The limits of a sweep, the same as ``zmp sweep``'s: ``{"seeds": 1000000, "keys": 32,
+#: "points": 1000000}`` (the most seeds, swept keys and points one sweep may have).
+SWEEP_LIMITS: Dict[str, int]
 
 class ZmpError(Exception):
     """Base class of every error raised by zmp."""
@@ -459,16 +476,27 @@ def sim_defaults() -> dict[str, Any]:
 
 # Sweeps (``zmp.sweep`` in ``zmp/_sweep.py`` calls these). A point is a plain dict (it
 # pickles); a row is a ``types.SweepRow`` plus the swept keys.
+@final
+class SweepPoints:
+    """The points of a sweep, made one at a time as they are taken (memory does not depend
+    on the number of points): ``len()``, ``points[i]`` and iteration give each as a dict
+    (it pickles), in grid order."""
+
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: int) -> dict[str, Any]: ...
+    def __iter__(self) -> Iterator[dict[str, Any]]: ...
+
 def sweep_points(
     scenario: Union[dict[str, Any], str, "os.PathLike[str]"],
     grid: dict[str, Sequence[Any]],
     *,
-    seeds: Optional[Sequence[int]] = None,
+    seeds: Optional[Iterable[int]] = None,
     max_steps: Optional[int] = None,
-) -> list[dict[str, Any]]:
-    """The points of a sweep, validated before any runs, as dicts (they pickle) in grid order
-    (the first key the outermost loop, the seeds innermost). Raises ConfigError for a bad key
-    or value (naming both), ModelError for a bad model."""
+) -> SweepPoints:
+    """The points of a sweep, validated before any runs, made one at a time in grid order
+    (the first key the outermost loop, the seeds innermost); ``seeds`` any iterable of ints
+    (a ``range`` is held as its ends). Raises ConfigError for a bad key or value (naming
+    both) or a sweep past ``SWEEP_LIMITS``, ModelError for a bad model."""
     ...
 
 def sweep_run(point: dict[str, Any]) -> dict[str, Any]:

@@ -63,7 +63,7 @@ struct LinkDict {
 /// The dict format of a leg (`Leg.to_dict`, `Leg.from_dict`).
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct LegDict {
+pub(crate) struct LegDict {
     /// m/s²; default 9.81.
     #[serde(default)]
     gravity: Option<f64>,
@@ -219,7 +219,7 @@ impl Leg {
     }
 
     /// The parameters in the dict format.
-    fn dict(&self) -> LegDict {
+    pub(crate) fn dict(&self) -> LegDict {
         LegDict {
             gravity: Some(self.chain.gravity()),
             foot: self.chain.foot().into(),

@@ -73,6 +73,12 @@ impl Decoder {
             .ok_or_else(|| format!("its schema holds no message `{name}`"))
     }
 
+    /// Whether a channel record for `channel` was seen (a message on a channel never
+    /// declared is damage, not a channel zmp skips).
+    pub fn knows(&self, channel: u16) -> bool {
+        self.channels.contains_key(&channel)
+    }
+
     /// The topic of `channel` and its message in `data` as a JSON value; `None` for a channel
     /// not seen (or of an encoding zmp does not read), an error if the message does not
     /// decode.

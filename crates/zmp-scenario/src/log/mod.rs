@@ -32,7 +32,7 @@ pub mod proto;
 pub mod read;
 mod series;
 pub use markers::{Markers, PERIOD as MARKER_PERIOD, REACTION_SCALE, SOLE_TOPIC, TAP_SCALE};
-pub use series::Series;
+pub use series::{Losses, Series};
 
 pub use encoding::Encoding;
 use encoding::{Proto, channel_schema};

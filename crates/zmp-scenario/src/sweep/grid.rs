@@ -1,6 +1,11 @@
 //! The grid of a sweep as the user writes it: `--set key=V1,V2,...` settings (values are TOML
 //! values split on the commas outside brackets, braces and quotes; a repeated key appends)
-//! and `--seeds 1,2,3` or `--seeds 1..100` (inclusive).
+//! and `--seeds 1,2,3` or `--seeds 1..100` (inclusive), and the limits of a sweep, the same
+//! for `zmp sweep` and `zmp.sweep` ([`MAX_SEEDS`], [`MAX_KEYS`], [`MAX_POINTS`]).
+//!
+//! A grid holds what the user wrote, not its product: a seed range is one [`Seeds`] run
+//! however long, and the points are generated one at a time from it ([`super::Plan`]), so a
+//! sweep's memory does not depend on its size.
 
 use crate::error::{Error, Result};
 
@@ -20,7 +25,87 @@ pub struct Grid {
     /// The swept keys, in the order first given.
     pub settings: Vec<Setting>,
     /// The seeds each combination runs with.
-    pub seeds: Option<Vec<u64>>,
+    pub seeds: Option<Seeds>,
+}
+
+/// The most seeds one sweep may give (a typo such as `1..1000000000` is refused instead of
+/// planning a billion runs).
+pub const MAX_SEEDS: u64 = 1_000_000;
+
+/// The most keys one sweep may vary.
+pub const MAX_KEYS: usize = 32;
+
+/// The most points (runs) one sweep may have: the product of the keys' value counts and the
+/// seed count. A million runs of a second each is eleven days on one core.
+pub const MAX_POINTS: u64 = 1_000_000;
+
+/// The seeds of a sweep as runs of consecutive seeds (`1..100` is one run of 100), in the
+/// order given: memory grows with the runs written, not with the seeds.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Seeds {
+    /// `(first seed, count)` of each run.
+    runs: Vec<(u64, u64)>,
+    /// The seeds in all runs.
+    len: u64,
+}
+
+impl Seeds {
+    /// Appends the seeds `first..=last` (one seed when equal); refused past [`MAX_SEEDS`] in
+    /// all, and for an empty range, with `origin` (`--seeds 1..5`, `seeds`) in the error.
+    pub fn push_range(&mut self, first: u64, last: u64, origin: &str) -> Result<()> {
+        if last < first {
+            return Err(Error::config(
+                origin,
+                format!("the range {first}..{last} is empty"),
+            ));
+        }
+        let count = (last - first).saturating_add(1);
+        if count > MAX_SEEDS - self.len {
+            return Err(Error::config(
+                origin,
+                format!("more than {MAX_SEEDS} seeds (the most a sweep may have)"),
+            ));
+        }
+        match self.runs.last_mut() {
+            Some((a, n)) if a.checked_add(*n) == Some(first) => *n += count,
+            _ => self.runs.push((first, count)),
+        }
+        self.len += count;
+        Ok(())
+    }
+
+    /// Appends one seed.
+    pub fn push(&mut self, seed: u64, origin: &str) -> Result<()> {
+        self.push_range(seed, seed, origin)
+    }
+
+    /// How many seeds.
+    pub fn len(&self) -> u64 {
+        self.len
+    }
+
+    /// Whether there is no seed.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The `i`-th seed (from 0), if there are that many.
+    pub fn get(&self, mut i: u64) -> Option<u64> {
+        for &(first, count) in &self.runs {
+            if i < count {
+                return Some(first + i);
+            }
+            i -= count;
+        }
+        None
+    }
+
+    /// Every seed, in order.
+    pub fn iter(&self) -> impl Iterator<Item = u64> + '_ {
+        self.runs
+            .iter()
+            .flat_map(|&(first, count)| first..first + count)
+    }
 }
 
 /// The key `--seeds` sweeps, which `--set` may not sweep as well.
@@ -57,19 +142,41 @@ impl Grid {
         self.add(key, parse_values(values)?)
     }
 
-    /// The number of points: the product of the value counts times the seed count.
-    pub fn len(&self) -> usize {
-        let seeds = self.seeds.as_ref().map_or(1, Vec::len);
-        self.settings
-            .iter()
-            .map(|s| s.values.len())
-            .product::<usize>()
-            * seeds
-    }
-
-    /// Whether the grid has no point (a `--seeds` list that is empty).
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
+    /// The number of points: the product of the value counts times the seed count; refused
+    /// past [`MAX_POINTS`] (and past [`MAX_KEYS`] keys) before anything is built.
+    pub fn points(&self) -> Result<u64> {
+        if self.settings.len() > MAX_KEYS {
+            return Err(Error::config(
+                format!("--set {}", self.settings[MAX_KEYS].key),
+                format!("more than {MAX_KEYS} swept keys (the most a sweep may have)"),
+            ));
+        }
+        let seeds = self.seeds.as_ref().map_or(1, Seeds::len);
+        let mut n = seeds;
+        for s in &self.settings {
+            n = n.saturating_mul(s.values.len() as u64);
+        }
+        if n > MAX_POINTS {
+            return Err(Error::config(
+                "--set/--seeds",
+                format!(
+                    "{} points, more than {MAX_POINTS} (the most a sweep may have): {} seeds \
+                     times {}",
+                    if n == u64::MAX {
+                        "too many".to_owned()
+                    } else {
+                        n.to_string()
+                    },
+                    seeds,
+                    self.settings
+                        .iter()
+                        .map(|s| format!("{} values of {}", s.values.len(), s.key))
+                        .collect::<Vec<_>>()
+                        .join(" times ")
+                ),
+            ));
+        }
+        Ok(n)
     }
 
     /// The swept keys in column order.
@@ -149,32 +256,21 @@ fn split_outside(text: &str) -> Result<Vec<&str>> {
     Ok(pieces)
 }
 
-/// The most seeds a `--seeds` range may give (a typo such as `1..1000000000` is refused
-/// instead of planning a billion runs).
-pub const MAX_SEEDS: u64 = 1_000_000;
-
-/// `--seeds 1,2,3` or `--seeds 1..100` (both ends included), or a mix (`1..3,10`).
-pub fn parse_seeds(text: &str) -> Result<Vec<u64>> {
-    let bad = |why: String| Error::config(format!("--seeds {text}"), why);
+/// `--seeds 1,2,3` or `--seeds 1..100` (both ends included), or a mix (`1..3,10`); at most
+/// [`MAX_SEEDS`] in all.
+pub fn parse_seeds(text: &str) -> Result<Seeds> {
+    let origin = format!("--seeds {text}");
+    let bad = |why: String| Error::config(&origin, why);
     let number = |s: &str| {
         s.trim()
             .parse::<u64>()
             .map_err(|_| bad(format!("`{}` is not a seed (an integer >= 0)", s.trim())))
     };
-    let mut seeds = Vec::new();
+    let mut seeds = Seeds::default();
     for part in text.split(',') {
         match part.split_once("..") {
-            Some((a, b)) => {
-                let (a, b) = (number(a)?, number(b)?);
-                if b < a {
-                    return Err(bad(format!("the range {a}..{b} is empty")));
-                }
-                if b - a >= MAX_SEEDS {
-                    return Err(bad(format!("more than {MAX_SEEDS} seeds")));
-                }
-                seeds.extend(a..=b);
-            }
-            None => seeds.push(number(part)?),
+            Some((a, b)) => seeds.push_range(number(a)?, number(b)?, &origin)?,
+            None => seeds.push(number(part)?, &origin)?,
         }
     }
     Ok(seeds)
@@ -223,16 +319,48 @@ mod tests {
         assert_eq!(g.keys(), ["sim.controller.gain", "sim.dt"]);
         assert_eq!(g.settings[0].values.len(), 3);
         g.seeds = Some(parse_seeds("1..4").unwrap());
-        assert_eq!(g.len(), 12);
+        assert_eq!(g.points().unwrap(), 12);
         assert!(g.add_arg("gain").is_err() && g.add_arg("sim..x=1").is_err());
     }
 
     #[test]
+    fn the_points_and_keys_are_limited() {
+        let mut g = Grid::default();
+        g.add_arg("a.b=1,2,3").unwrap();
+        g.seeds = Some(parse_seeds("1..400000").unwrap());
+        let e = g.points().unwrap_err().to_string();
+        assert!(e.contains("1200000 points, more than 1000000"), "{e}");
+        let mut g = Grid::default();
+        for k in 0..=MAX_KEYS {
+            g.add_arg(&format!("a.k{k}=1,2")).unwrap();
+        }
+        assert!(
+            g.points()
+                .unwrap_err()
+                .to_string()
+                .contains("more than 32 swept keys")
+        );
+    }
+
+    #[test]
     fn seeds_are_lists_and_inclusive_ranges() {
-        assert_eq!(parse_seeds("1,2,3").unwrap(), [1, 2, 3]);
+        let list = |t: &str| parse_seeds(t).unwrap().iter().collect::<Vec<_>>();
+        assert_eq!(list("1,2,3"), [1, 2, 3]);
         assert_eq!(parse_seeds("1..100").unwrap().len(), 100);
-        assert_eq!(parse_seeds("0..2,9").unwrap(), [0, 1, 2, 9]);
-        for bad in ["", "a", "3..1", "-1", "1..x", "0..99999999999"] {
+        assert_eq!(list("0..2,9"), [0, 1, 2, 9]);
+        assert_eq!(parse_seeds("0..2,9").unwrap().get(3), Some(9));
+        // The most seeds in one range, and in several.
+        assert_eq!(parse_seeds("1..1000000").unwrap().len(), MAX_SEEDS);
+        for bad in [
+            "",
+            "a",
+            "3..1",
+            "-1",
+            "1..x",
+            "0..99999999999",
+            "1..1000001",
+            "1..600000,1..500000",
+        ] {
             let e = parse_seeds(bad).unwrap_err().to_string();
             assert!(e.contains("--seeds"), "{bad}: {e}");
         }

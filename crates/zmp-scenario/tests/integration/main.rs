@@ -7,6 +7,7 @@
 //! `cargo test -p zmp-scenario --test integration <file>::`.
 
 mod controller_goals;
+mod damage;
 mod encoding;
 mod foxglove;
 mod limits;

@@ -21,8 +21,11 @@ fn points_are_in_grid_order_and_self_contained() {
         &["sim.controller.gain=5.0,20.0", "sim.duration=0.05"],
         Some("1..3"),
     );
-    let points = sweep::plan(&base, &g, u64::MAX).unwrap();
+    let plan = sweep::plan(&base, &g, u64::MAX).unwrap();
+    assert_eq!(plan.len(), 6);
+    let points: Vec<Point> = plan.iter().collect::<Result<_, _>>().unwrap();
     assert_eq!(points.len(), 6);
+    assert!(plan.point(6).is_none());
     for (i, p) in points.iter().enumerate() {
         assert_eq!(p.index, i);
         assert_eq!(p.seed, [1, 2, 3][i % 3]);
@@ -80,4 +83,40 @@ fn a_bad_value_is_named_before_anything_runs() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("--seeds"), "{e}");
+}
+
+/// The plan is a lazy product: a million points (the most a sweep may have) are planned
+/// without being built, any one of them is made on demand with its values and seed, and one
+/// more is refused by the shared limit.
+#[test]
+fn a_million_points_are_planned_lazily() {
+    let base = zmp_scenario::load("momentum-zero").unwrap();
+    let g = grid(&["sim.controller.gain=5.0,20.0"], Some("1..500000"));
+    let plan = sweep::plan(&base, &g, u64::MAX).unwrap();
+    assert_eq!(plan.len(), 1_000_000);
+    let p = plan.point(999_999).unwrap().unwrap();
+    assert_eq!((p.index, p.seed), (999_999, 500_000));
+    assert_eq!(p.load().unwrap().scenario.sim.controller.gain, 20.0);
+    let p = plan.point(499_999).unwrap().unwrap();
+    assert_eq!((p.seed, p.values[0].1.as_float()), (500_000, Some(5.0)));
+    let e = sweep::plan(
+        &base,
+        &grid(&["sim.controller.gain=5.0,20.0"], Some("1..500001")),
+        u64::MAX,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("1000002 points, more than 1000000"), "{e}");
+}
+
+/// A grid of more combinations than are checked up front is planned (each value checked
+/// alone) and its points are made, each combination validated then.
+#[test]
+fn a_grid_past_the_checked_combinations_makes_its_points_on_demand() {
+    let base = zmp_scenario::load("momentum-zero").unwrap();
+    let gains: Vec<String> = (1..=1100).map(|i| format!("{i}.0")).collect();
+    let g = grid(&[&format!("sim.controller.gain={}", gains.join(","))], None);
+    let plan = sweep::plan(&base, &g, u64::MAX).unwrap();
+    assert!(plan.combinations() > sweep::plan::CHECKED_COMBINATIONS);
+    assert!(plan.point(1099).unwrap().is_ok());
 }
