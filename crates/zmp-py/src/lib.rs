@@ -27,9 +27,11 @@
 
 mod arrays;
 mod controller;
+mod convert;
 mod errors;
 mod leg;
 mod model;
+mod pickle;
 mod rig;
 mod shared;
 mod signals;
@@ -81,6 +83,8 @@ fn _zmp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::sim_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_points, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_run, m)?)?;
+    m.add_class::<sweep::SweepPoints>()?;
+    m.add("SWEEP_LIMITS", sweep::limits(py)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

@@ -11,6 +11,7 @@ mod common;
 mod cli;
 mod completions_and_json;
 mod config_errors;
+mod damaged_logs;
 mod figures;
 mod hostile_model;
 mod killed_runs;
