@@ -131,9 +131,8 @@ fn ffi() -> String {
     writeln!(
         s,
         "impl From<TickOutput<f32>> for zmp_output {{\n    fn from(out: TickOutput<f32>) -> Self {{\n        \
-         let [{}] = out.values();\n        Self {{\n{}            status: out.status.bits(),\n        }}\n    }}\n}}\n",
-        names.join(", "),
-        names.iter().map(|n| format!("            {n},\n")).collect::<String>()
+         Self {{\n{}            status: out.status.bits(),\n        }}\n    }}\n}}\n",
+        names.iter().map(|n| format!("            {n}: out.{n},\n")).collect::<String>()
     )
     .unwrap();
     writeln!(

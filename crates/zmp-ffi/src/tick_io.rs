@@ -153,20 +153,19 @@ pub struct zmp_output {
 
 impl From<TickOutput<f32>> for zmp_output {
     fn from(out: TickOutput<f32>) -> Self {
-        let [ankle_torque, momentum, delta_prime_law, delta_prime, zmp_command, cop_x, cop_y, normal_force, tangential_force, gravity_moment, momentum_reference, disturbance] = out.values();
         Self {
-            ankle_torque,
-            momentum,
-            delta_prime_law,
-            delta_prime,
-            zmp_command,
-            cop_x,
-            cop_y,
-            normal_force,
-            tangential_force,
-            gravity_moment,
-            momentum_reference,
-            disturbance,
+            ankle_torque: out.ankle_torque,
+            momentum: out.momentum,
+            delta_prime_law: out.delta_prime_law,
+            delta_prime: out.delta_prime,
+            zmp_command: out.zmp_command,
+            cop_x: out.cop_x,
+            cop_y: out.cop_y,
+            normal_force: out.normal_force,
+            tangential_force: out.tangential_force,
+            gravity_moment: out.gravity_moment,
+            momentum_reference: out.momentum_reference,
+            disturbance: out.disturbance,
             status: out.status.bits(),
         }
     }
