@@ -18,6 +18,9 @@
 //! - `model::load_model`, `model::sim_defaults`: the simulator's model and default
 //!   configuration as dicts (for building the same robot in another engine).
 //! - `sweep`: the points and rows of `zmp.sweep`, the same as `zmp sweep`'s.
+//! - `convert`: every Python object zmp reads, through one conversion with a depth limit, a
+//!   cycle check and a node cap (a `ConfigError` naming the path); `pickle`: the versioned,
+//!   checked state of a pickled controller.
 //! - `errors`: the exception hierarchy under `zmp.ZmpError`, and `guard`, which turns a Rust
 //!   panic into `zmp.InternalError` at every entry point.
 //! - `arrays`: numpy arguments of any layout read row by row; `shared`: the state of a frozen
