@@ -1,7 +1,8 @@
 //! The desktop biped of `models/biped.urdf` as a `const`.
 
 use crate::biped::model::{Biped, BipedLeg, Body};
-use crate::{Foot, Sagittal, Sole, SolePoint};
+use crate::reference::DESKTOP_LEG;
+use crate::{Foot, Sagittal};
 
 /// One leg of the desktop biped: a 0.30 kg thigh and a 0.25 kg shank of 0.16 m each, and a
 /// 0.20 kg foot with the desktop leg's sole, ankle height (0.04 m) and corner cells.
@@ -22,19 +23,10 @@ const LEG: BipedLeg<f64> = BipedLeg {
     foot: Foot {
         mass: 0.20,
         com: Sagittal::new(0.03, -0.03),
-        ankle_height: 0.04,
-        sole: Sole {
-            heel: -0.05,
-            toe: 0.11,
-            right: -0.04,
-            left: 0.04,
-        },
-        corners: [
-            SolePoint::new(-0.045, 0.035),
-            SolePoint::new(-0.045, -0.035),
-            SolePoint::new(0.105, 0.035),
-            SolePoint::new(0.105, -0.035),
-        ],
+        // The desktop leg's foot geometry, declared once (`models/leg.urdf`).
+        ankle_height: DESKTOP_LEG.foot.ankle_height,
+        sole: DESKTOP_LEG.foot.sole,
+        corners: DESKTOP_LEG.foot.corners,
     },
     foot_inertia: 4.33333e-4,
 };
